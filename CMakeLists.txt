@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.16)
+project(zynqtag VERSION 0.1.0 LANGUAGES C CXX)
+
+# C++ parts of zynqtag: lib/ (libzynqtag), tools/, tests/. The kernel module,
+# device tree and HLS flows are driven by the top-level Makefile.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(ZT_CROSS_ARMHF "cross build for armhf (library and tools only)" OFF)
+option(ZT_WERROR "treat warnings as errors in project code" ON)
+
+include(GNUInstallDirs)
+include(CTest)
+
+# Warnings for project code only: add zt_warnings to every project target.
+add_library(zt_warnings INTERFACE)
+target_compile_options(zt_warnings INTERFACE -Wall -Wextra -Wshadow -Wconversion
+  -Wno-sign-conversion $<$<BOOL:${ZT_WERROR}>:-Werror>)
+
+# The shared definitions: pixel arithmetic, register map, V4L2 uapi.
+add_library(zt_shared INTERFACE)
+target_include_directories(zt_shared INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/kernel/uapi>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+
+# Host-only dependencies (not installed for armhf).
+if(NOT ZT_CROSS_ARMHF)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+  find_package(GTest REQUIRED)
+endif()
+find_package(PkgConfig REQUIRED)
+
+add_subdirectory(lib)
+add_subdirectory(tools)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

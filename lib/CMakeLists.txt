@@ -1,0 +1,16 @@
+# libzynqtag: one library assembled from one folder per responsibility under src/.
+# Each part adds its sources and dependencies with target_sources /
+# target_link_libraries on `zynqtag` in its own src/<part>/CMakeLists.txt.
+add_library(zynqtag)
+target_include_directories(zynqtag PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(zynqtag PUBLIC zt_shared PRIVATE zt_warnings)
+set_target_properties(zynqtag PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+foreach(part planes accel detect pose install)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${part}/CMakeLists.txt)
+    add_subdirectory(src/${part})
+  endif()
+endforeach()

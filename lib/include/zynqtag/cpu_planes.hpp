@@ -1,0 +1,39 @@
+// The CPU backend of the pixel front: blurred, magnitude and theta planes from
+// an 8-bit gray frame, bit-exact with the FPGA core because both compute
+// through include/zynqtag/pixel.h.
+#pragma once
+
+#include <vector>
+
+#include <zynqtag/image.hpp>
+#include <zynqtag/pixel.h>
+
+namespace zt {
+
+// Blur coefficients for a sigma in pixels (0 = no blur), as the driver and
+// the core use them. Throws InvalidArgument outside 0..2.0.
+zt_blur_coefs blur_coefs_for_sigma(double sigma);
+
+// Throws InvalidArgument unless the frame and every non-empty output plane
+// have the same size within ZT_MIN..ZT_MAX and strides that hold a line.
+void check_planes_args(const GrayView& in, const PlanesOut& out);
+
+// The plain reference: reads like docs/pixel-pipeline.md, one pixel at a time.
+void planes_reference(const GrayView& in, const zt_blur_coefs& k, const PlanesOut& out);
+
+// The optimized backend: same result to the bit. Holds its scratch lines, so
+// after the first frame of a given width it makes no heap allocation. One
+// object per thread; compute_rows lets a worker pool split a frame in bands.
+class CpuPlanes {
+public:
+    void compute(const GrayView& in, const zt_blur_coefs& k, const PlanesOut& out);
+    // Rows [y0, y1) of the output; the caller checks the arguments once.
+    void compute_rows(const GrayView& in, const zt_blur_coefs& k, const PlanesOut& out, int y0,
+                      int y1);
+
+private:
+    std::vector<uint32_t> vsum_;  // vertical Q8.10 sums of one line, with border columns
+    std::vector<uint32_t> blur_;  // three lines of Q8.4 blurred values (rolling)
+};
+
+}  // namespace zt

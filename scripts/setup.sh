@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Installs the Debian packages zynqtag needs, and only those that are missing.
+# Idempotent: a second run installs nothing. Must run as root (make demo / make test
+# call it first). The armhf architecture is added because the VM bench downloads
+# armhf kernels and v4l-utils with `apt-get download`.
+set -euo pipefail
+
+# One list, one place. Grouped by what needs them.
+PACKAGES=(
+  # host build and tests
+  build-essential cmake pkg-config clang-format git
+  libgtest-dev libopencv-dev libapriltag-dev libeigen3-dev libdrm-dev
+  # fuzzing (libFuzzer) and sanitizers
+  clang libclang-rt-14-dev
+  # armhf cross build of lib/ and tools/, and user-mode runs of it
+  gcc-arm-linux-gnueabihf g++-arm-linux-gnueabihf qemu-user
+  # kernel module: cross build, checkpatch (from linux-source), sparse, VM bench
+  bc bison flex libssl-dev libelf-dev kmod cpio xz-utils
+  sparse linux-source qemu-system-arm
+  linux-kbuild-6.1
+  # device tree: dtc and dt-schema (dt-doc-validate, dt-validate)
+  device-tree-compiler dt-schema python3-yaml
+)
+
+if [ "$(id -u)" -ne 0 ]; then
+  echo "scripts/setup.sh: must run as root to install Debian packages (try: sudo make ...)" >&2
+  exit 1
+fi
+
+if ! dpkg --print-foreign-architectures | grep -qx armhf; then
+  echo "setup: adding the armhf architecture (for the VM bench's armhf packages)"
+  dpkg --add-architecture armhf
+  NEED_UPDATE=1
+fi
+
+# linux-kbuild for the newest 6.12 kernel, if this Debian release has one
+# (resolved at run time: its version changes with point releases).
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -gt 0 ] || [ -n "${NEED_UPDATE:-}" ] || [ ! -d /var/lib/apt/lists ] ||
+   [ -z "$(ls /var/lib/apt/lists/*armhf_Packages 2>/dev/null)" ]; then
+  echo "setup: apt-get update"
+  apt-get update -q
+fi
+
+kb612=$(apt-cache search --names-only '^linux-kbuild-6\.12' 2>/dev/null | awk '{print $1}' | sort -V | tail -n1)
+if [ -n "$kb612" ] && ! dpkg-query -W -f='${Status}' "$kb612" 2>/dev/null | grep -q "install ok installed"; then
+  missing+=("$kb612")
+fi
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all required Debian packages are installed"
+  exit 0
+fi
+echo "setup: installing ${#missing[@]} Debian package(s): ${missing[*]}"
+DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+echo "setup: done"

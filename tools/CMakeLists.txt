@@ -1,0 +1,6 @@
+# Command-line programs; each lands in build/bin/.
+foreach(tool planes bench detect render)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)
+    add_subdirectory(${tool})
+  endif()
+endforeach()
