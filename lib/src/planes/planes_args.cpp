@@ -1,0 +1,56 @@
+// Argument checks and coefficient set-up shared by both CPU implementations.
+#include <cmath>
+#include <string>
+
+#include <zynqtag/cpu_planes.hpp>
+#include <zynqtag/error.hpp>
+
+namespace zt {
+
+zt_blur_coefs blur_coefs_for_sigma(double sigma) {
+    if (!(sigma >= 0.0) || sigma > ZT_SIGMA_MAX_CENTI / 100.0)
+        throw InvalidArgument("blur sigma " + std::to_string(sigma) + " is outside 0.." +
+                              std::to_string(ZT_SIGMA_MAX_CENTI / 100.0));
+    zt_blur_coefs k{};
+    zt_blur_coefs_from_sigma(static_cast<uint32_t>(std::lround(sigma * 100.0)), &k);
+    return k;
+}
+
+namespace {
+
+template <class T>
+void check_plane(const char* name, const PlaneView<T>& p, int width, int height) {
+    if (p.data == nullptr)
+        return;
+    if (p.width != width || p.height != height)
+        throw InvalidArgument(std::string(name) + " plane is " + std::to_string(p.width) + "x" +
+                              std::to_string(p.height) + ", the frame is " +
+                              std::to_string(width) + "x" + std::to_string(height));
+    if (p.stride < static_cast<std::ptrdiff_t>(sizeof(T)) * width)
+        throw InvalidArgument(std::string(name) + " plane stride " + std::to_string(p.stride) +
+                              " is smaller than a line of " +
+                              std::to_string(sizeof(T) * static_cast<std::size_t>(width)) +
+                              " bytes");
+}
+
+}  // namespace
+
+void check_planes_args(const GrayView& in, const PlanesOut& out) {
+    if (in.data == nullptr)
+        throw InvalidArgument("input frame has no data");
+    if (in.width < ZT_MIN_WIDTH || in.width > ZT_MAX_WIDTH || in.height < ZT_MIN_HEIGHT ||
+        in.height > ZT_MAX_HEIGHT)
+        throw InvalidArgument("frame size " + std::to_string(in.width) + "x" +
+                              std::to_string(in.height) + " is outside " +
+                              std::to_string(ZT_MIN_WIDTH) + "x" + std::to_string(ZT_MIN_HEIGHT) +
+                              ".." + std::to_string(ZT_MAX_WIDTH) + "x" +
+                              std::to_string(ZT_MAX_HEIGHT));
+    if (in.stride < in.width)
+        throw InvalidArgument("input stride " + std::to_string(in.stride) +
+                              " is smaller than the width " + std::to_string(in.width));
+    check_plane("blur", out.blur, in.width, in.height);
+    check_plane("magnitude", out.mag, in.width, in.height);
+    check_plane("theta", out.theta, in.width, in.height);
+}
+
+}  // namespace zt

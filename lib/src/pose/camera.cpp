@@ -1,0 +1,126 @@
+// Pinhole + OpenCV radial-tangential distortion (see camera.hpp).
+#include "zynqtag/camera.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "zynqtag/error.hpp"
+
+namespace zt {
+
+void CameraModel::validate() const {
+    const double v[] = {fx, fy, cx, cy, dist.k1, dist.k2, dist.p1, dist.p2, dist.k3};
+    for (double x : v)
+        if (!std::isfinite(x))
+            throw InvalidArgument("camera model: non-finite intrinsic or distortion value");
+    if (!(fx > 0) || !(fy > 0))
+        throw InvalidArgument("camera model: focal lengths must be positive (fx=" +
+                              std::to_string(fx) + ", fy=" + std::to_string(fy) + ")");
+    if (width < 0 || height < 0)
+        throw InvalidArgument("camera model: negative image size");
+}
+
+void CameraModel::distort(double x, double y, double& xd, double& yd) const {
+    const double r2 = x * x + y * y;
+    const double radial = 1 + r2 * (dist.k1 + r2 * (dist.k2 + r2 * dist.k3));
+    xd = x * radial + 2 * dist.p1 * x * y + dist.p2 * (r2 + 2 * x * x);
+    yd = y * radial + dist.p1 * (r2 + 2 * y * y) + 2 * dist.p2 * x * y;
+}
+
+void CameraModel::project(double x, double y, double& u, double& v) const {
+    double xd = x, yd = y;
+    if (dist.any())
+        distort(x, y, xd, yd);
+    u = fx * xd + cx;
+    v = fy * yd + cy;
+}
+
+bool CameraModel::unproject(double u, double v, double& x, double& y) const {
+    const double xd = (u - cx) / fx;
+    const double yd = (v - cy) / fy;
+    x = xd;
+    y = yd;
+    if (!dist.any())
+        return true;
+    // Newton's method on distort(x, y) = (xd, yd), started at the distorted point.
+    for (int it = 0; it < 50; ++it) {
+        const double r2 = x * x + y * y;
+        const double radial = 1 + r2 * (dist.k1 + r2 * (dist.k2 + r2 * dist.k3));
+        const double dr = dist.k1 + r2 * (2 * dist.k2 + 3 * dist.k3 * r2);  // d radial / d r2
+        double fx_, fy_;
+        distort(x, y, fx_, fy_);
+        const double ex = fx_ - xd, ey = fy_ - yd;
+        const double a = radial + 2 * x * x * dr + 2 * dist.p1 * y + 6 * dist.p2 * x;
+        const double b = 2 * x * y * dr + 2 * dist.p1 * x + 2 * dist.p2 * y;
+        const double c = 2 * x * y * dr + 2 * dist.p1 * x + 2 * dist.p2 * y;
+        const double d = radial + 2 * y * y * dr + 6 * dist.p1 * y + 2 * dist.p2 * x;
+        const double det = a * d - b * c;
+        if (!(det > 1e-12))
+            return false;  // the distortion folds over here: outside its valid field
+        const double sx = (d * ex - b * ey) / det;
+        const double sy = (a * ey - c * ex) / det;
+        x -= sx;
+        y -= sy;
+        if (std::abs(sx) + std::abs(sy) < 1e-15 * (1 + std::abs(x) + std::abs(y)))
+            return true;
+    }
+    double ux, uy;
+    distort(x, y, ux, uy);
+    return std::abs(ux - xd) + std::abs(uy - yd) < 1e-12;
+}
+
+CameraModel CameraModel::parse(const std::string& spec) {
+    std::vector<double> v;
+    std::size_t pos = 0;
+    while (pos <= spec.size()) {
+        std::size_t end = spec.find(',', pos);
+        if (end == std::string::npos)
+            end = spec.size();
+        const std::string item = spec.substr(pos, end - pos);
+        char* stop = nullptr;
+        const double x = std::strtod(item.c_str(), &stop);
+        if (item.empty() || stop == item.c_str() || *stop != '\0')
+            throw InvalidArgument("--camera '" + spec + "': '" + item + "' is not a number");
+        v.push_back(x);
+        pos = end + 1;
+    }
+    if (v.size() != 4 && v.size() != 8 && v.size() != 9)
+        throw InvalidArgument("--camera '" + spec +
+                              "': expected fx,fy,cx,cy[,k1,k2,p1,p2[,k3]] (4, 8 or 9 numbers), got " +
+                              std::to_string(v.size()));
+    CameraModel cam;
+    cam.fx = v[0];
+    cam.fy = v[1];
+    cam.cx = v[2];
+    cam.cy = v[3];
+    if (v.size() >= 8) {
+        cam.dist.k1 = v[4];
+        cam.dist.k2 = v[5];
+        cam.dist.p1 = v[6];
+        cam.dist.p2 = v[7];
+    }
+    if (v.size() == 9)
+        cam.dist.k3 = v[8];
+    cam.validate();
+    return cam;
+}
+
+CameraModel CameraModel::from_vertical_fov(int width, int height, double vfov_deg) {
+    if (width <= 0 || height <= 0 || !(vfov_deg > 0 && vfov_deg < 180))
+        throw InvalidArgument("camera from field of view: need a positive size and 0 < fov < 180");
+    CameraModel cam;
+    const double pi = 3.14159265358979323846;
+    cam.fy = 0.5 * height / std::tan(0.5 * vfov_deg * pi / 180.0);
+    cam.fx = cam.fy;  // square pixels
+    // The optical axis goes through the image centre: between the two middle
+    // pixels, at (W-1)/2 in OpenCV's convention.
+    cam.cx = 0.5 * (width - 1);
+    cam.cy = 0.5 * (height - 1);
+    cam.width = width;
+    cam.height = height;
+    return cam;
+}
+
+}  // namespace zt

@@ -1,0 +1,116 @@
+// The one definition (include/zynqtag/pixel.h) against exact mathematics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include <zynqtag/pixel.h>
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Every gradient pair the format can produce: gx, gy in [-4080, 4080].
+TEST(PixelMath, ThetaWithinTenthOfADegreeExhaustive) {
+    double worst = 0;
+    int worst_gx = 0, worst_gy = 0;
+    for (int32_t gy = -ZT_GRAD_MAX; gy <= ZT_GRAD_MAX; ++gy) {
+        for (int32_t gx = -ZT_GRAD_MAX; gx <= ZT_GRAD_MAX; ++gx) {
+            if (gx == 0 && gy == 0)
+                continue;
+            const double exact = std::atan2(gy, gx) * 65536.0 / (2 * kPi);
+            double err = std::fabs(zt_theta(gx, gy) - exact);
+            err = std::fmin(err, 65536.0 - err);  // the angle wraps
+            if (err > worst) {
+                worst = err;
+                worst_gx = gx;
+                worst_gy = gy;
+            }
+        }
+    }
+    const double worst_deg = worst * 360.0 / 65536.0;
+    std::printf("theta: worst error %.5f deg (%.3f units) at gx=%d gy=%d over %ld pairs\n",
+                worst_deg, worst, worst_gx, worst_gy,
+                static_cast<long>(2 * ZT_GRAD_MAX + 1) * (2 * ZT_GRAD_MAX + 1) - 1);
+    EXPECT_LE(worst_deg, 0.1);
+    EXPECT_EQ(zt_theta(0, 0), 0);
+}
+
+TEST(PixelMath, MagnitudeIsRoundedSqrtExhaustive) {
+    long mismatches = 0;
+    uint32_t largest = 0;
+    for (int32_t gy = -ZT_GRAD_MAX; gy <= ZT_GRAD_MAX; ++gy) {
+        for (int32_t gx = -ZT_GRAD_MAX; gx <= ZT_GRAD_MAX; ++gx) {
+            const double exact = std::sqrt(double(gx) * gx + double(gy) * gy);
+            const uint16_t m = zt_magnitude(gx, gy);
+            // round half up; exact halves cannot occur for integer n (n = r^2 + r + 1/4)
+            if (m != static_cast<uint16_t>(std::floor(exact + 0.5)))
+                ++mismatches;
+            largest = m > largest ? m : largest;
+        }
+    }
+    EXPECT_EQ(mismatches, 0);
+    EXPECT_EQ(largest, ZT_MAG_MAX);
+}
+
+TEST(PixelMath, ThetaQuadrants) {
+    EXPECT_EQ(zt_theta(100, 0), 0);
+    EXPECT_EQ(zt_theta(0, 100), 16384);  // +y is down the image: a quarter turn
+    EXPECT_EQ(zt_theta(-100, 0), 32768);
+    EXPECT_EQ(zt_theta(0, -100), 49152);
+    EXPECT_EQ(zt_theta(100, 100), 8192);
+}
+
+TEST(PixelMath, BlurCoefficientsAreANormalisedGaussian) {
+    for (uint32_t s = 0; s <= ZT_SIGMA_MAX_CENTI + 50; s += 5) {
+        zt_blur_coefs k;
+        zt_blur_coefs_from_sigma(s, &k);
+        EXPECT_EQ(k.c[0] + 2 * (k.c[1] + k.c[2] + k.c[3]), 1024) << "sigma " << s;
+        EXPECT_GE(k.c[0], k.c[1]);
+        EXPECT_GE(k.c[1], k.c[2]);
+        EXPECT_GE(k.c[2], k.c[3]);
+        const double sigma = std::fmin(s, ZT_SIGMA_MAX_CENTI) / 100.0;
+        if (sigma == 0) {
+            EXPECT_EQ(k.c[0], 1024);
+            continue;
+        }
+        double w[4], sum = 0;
+        for (int i = 0; i < 4; ++i) {
+            w[i] = std::exp(-i * i / (2 * sigma * sigma));
+            sum += i ? 2 * w[i] : w[i];
+        }
+        for (int i = 1; i < 4; ++i)
+            EXPECT_NEAR(k.c[i], 1024 * w[i] / sum, 1.0) << "sigma " << sigma << " tap " << i;
+        EXPECT_NEAR(k.c[0], 1024 * w[0] / sum, 3.0) << "sigma " << sigma;
+    }
+}
+
+TEST(PixelMath, DefaultSigmaCoefficients) {
+    zt_blur_coefs k;
+    zt_blur_coefs_from_sigma(ZT_SIGMA_DEFAULT_CENTI, &k);
+    std::printf("sigma 0.80: c = {%u, %u, %u, %u} / 1024\n", k.c[0], k.c[1], k.c[2], k.c[3]);
+    // exp(-9 / 1.28) / 2.005 * 1024 = 0.45: the outer tap rounds to zero at 0.8,
+    // and first matters from sigma 0.87 (checked against floats above).
+    EXPECT_GT(k.c[2], 0);
+    EXPECT_EQ(k.c[3], 0);
+}
+
+TEST(PixelMath, BlurOfFlatImageIsExact) {
+    for (uint32_t s : {0u, 80u, 200u}) {
+        zt_blur_coefs k;
+        zt_blur_coefs_from_sigma(s, &k);
+        for (uint32_t p : {0u, 1u, 127u, 255u}) {
+            uint32_t col[ZT_BLUR_TAPS], row[ZT_BLUR_TAPS];
+            for (auto& v : col)
+                v = p;
+            const uint32_t vsum = zt_blur_tap7(col, &k);
+            for (auto& v : row)
+                v = vsum;
+            const uint32_t b = zt_blur_finish(zt_blur_tap7(row, &k));
+            EXPECT_EQ(b, p << ZT_BLUR_FRAC_BITS);
+            EXPECT_EQ(zt_blur_to_u8(b), p);
+        }
+    }
+}
+
+}  // namespace

@@ -1,0 +1,68 @@
+// zynqtag-bench: one program, one mode per file. A mode registers itself with
+// ZT_BENCH_MODE and prints its figures through Report, as a table for people
+// or (with --json) as one JSON object for scripts. Candidates are timed side
+// by side in one run: rounds interleave them, so machine noise hits all alike.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace zt::bench {
+
+struct Args {
+    std::vector<std::string> rest;  // mode arguments after the mode name
+    bool json = false;              // --json: print one JSON object
+    int rounds = 0;                 // --rounds N (0: the mode's default)
+};
+
+using ModeFn = int (*)(const Args&);
+
+struct Registrar {
+    Registrar(const char* name, const char* help, ModeFn fn);
+};
+
+#define ZT_BENCH_MODE(name, help, fn) \
+    static const ::zt::bench::Registrar zt_bench_registrar_##fn(name, help, fn)
+
+// Timing of one candidate over the rounds, in milliseconds.
+struct Timing {
+    double median_ms = 0;
+    double min_ms = 0;
+    double p90_ms = 0;
+    int samples = 0;
+};
+
+struct Candidate {
+    std::string name;
+    std::function<void()> run;  // one unit of work (e.g. one frame)
+};
+
+// Runs one warm-up call of each candidate, then `rounds` rounds in which every
+// candidate runs once, in rotating order. Returns one Timing per candidate.
+std::vector<Timing> compare(const std::vector<Candidate>& candidates, int rounds);
+
+// A table of rows with named numeric columns, plus ratios and notes.
+class Report {
+public:
+    explicit Report(std::string mode) : mode_(std::move(mode)) {}
+    void info(const std::string& key, const std::string& value) { info_.emplace_back(key, value); }
+    void row(const std::string& name, std::vector<std::pair<std::string, double>> cols) {
+        rows_.emplace_back(name, std::move(cols));
+    }
+    void ratio(const std::string& name, double value) { ratios_.emplace_back(name, value); }
+    // A pass/fail target the bench checks (printed; the exit status reflects it).
+    void target(const std::string& name, bool met) { targets_.emplace_back(name, met); }
+    bool all_targets_met() const;
+    void print(bool json) const;
+
+private:
+    std::string mode_;
+    std::vector<std::pair<std::string, std::string>> info_;
+    std::vector<std::pair<std::string, std::vector<std::pair<std::string, double>>>> rows_;
+    std::vector<std::pair<std::string, double>> ratios_;
+    std::vector<std::pair<std::string, bool>> targets_;
+};
+
+}  // namespace zt::bench
