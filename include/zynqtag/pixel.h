@@ -19,7 +19,7 @@
  *   2-D sum           Q8.20  0..267386880        (28 bits)
  *   blurred B         Q8.4   0..4080             (12 bits, rounded)
  *   gradient gx, gy   Q9.4   -4080..4080         (13 bits signed)
- *   magnitude         Q9.4   0..5770  round(sqrt(gx^2 + gy^2))
+ *   magnitude         Q9.4   0..5770  sqrt(gx^2 + gy^2) within 1 LSB (CORDIC)
  *   theta             binary angle, 65536 == 2 pi, atan2(gy, gx), y down
  */
 #ifndef ZYNQTAG_PIXEL_H
@@ -53,12 +53,30 @@
 #define ZT_MAG_MAX 5770u
 #define ZT_THETA_ONE_TURN 65536u
 
-/* CORDIC iterations for theta: residual angle < atan(2^-15) = 0.0017 deg. */
-#define ZT_CORDIC_ITERATIONS 16
+/* CORDIC iterations: the residual angle is < atan(2^-11) = 0.028 deg, well
+ * inside the 0.1 degree budget, and each iteration is a pipeline stage in the
+ * FPGA and ~6 vector operations on a CPU.
+ */
+#define ZT_CORDIC_ITERATIONS 12
 /* Gradients are scaled up before CORDIC so shifts lose no precision.
  * 4080 * sqrt(2) * 1.647 (CORDIC gain) << 16 < 2^31: int32 never overflows.
  */
 #define ZT_CORDIC_PRESHIFT 16
+
+/* Fixed-trip loops of the per-pixel functions are unrolled completely: in the
+ * FPGA they become pipeline stages, on CPUs the vectorizer needs straight
+ * code. HLS pragmas go first in the loop body, the GCC one before the loop.
+ */
+#if defined(__SYNTHESIS__)
+#define ZT_UNROLL_LOOP
+#define ZT_UNROLL_BODY _Pragma("HLS UNROLL")
+#elif defined(__GNUC__)
+#define ZT_UNROLL_LOOP _Pragma("GCC unroll 32")
+#define ZT_UNROLL_BODY
+#else
+#define ZT_UNROLL_LOOP
+#define ZT_UNROLL_BODY
+#endif
 
 struct zt_blur_coefs {
 	uint16_t c[ZT_BLUR_RADIUS + 1]; /* Q0.10, c[0] is the centre tap */
@@ -158,83 +176,74 @@ static inline int32_t zt_gradient(uint32_t b_next, uint32_t b_prev)
 	return (int32_t)b_next - (int32_t)b_prev;
 }
 
-/* floor(sqrt(n)) for n < 2^26, bit by bit: 13 compare-subtract steps. */
-static inline uint32_t zt_isqrt26(uint32_t n)
-{
-	uint32_t root = 0;
-	uint32_t bit = 1u << 24;
-	int i;
-
-	for (i = 0; i < 13; i++) {
-		if (n >= root + bit) {
-			n -= root + bit;
-			root = (root >> 1) + bit;
-		} else {
-			root >>= 1;
-		}
-		bit >>= 2;
-	}
-	return root;
-}
-
-/* Magnitude plane: round(sqrt(gx^2 + gy^2)), Q9.4, at most ZT_MAG_MAX. */
-static inline uint16_t zt_magnitude(int32_t gx, int32_t gy)
-{
-	uint32_t n = (uint32_t)(gx * gx + gy * gy);
-	uint32_t r = zt_isqrt26(n);
-
-	/* round half up: sqrt(n) >= r + 1/2  <=>  n > r^2 + r */
-	if (n > r * r + r)
-		r++;
-	return (uint16_t)r;
-}
-
 /* atan(2^-i) as a 32-bit binary angle (2^32 == 2 pi), rounded. */
 #define ZT_CORDIC_ATAN_TABLE                                                  \
 	{                                                                     \
 		0x20000000u, 0x12e4051eu, 0x09fb385bu, 0x051111d4u,           \
 		0x028b0d43u, 0x0145d7e1u, 0x00a2f61eu, 0x00517c55u,           \
 		0x0028be53u, 0x00145f2fu, 0x000a2f98u, 0x000517ccu,           \
-		0x00028be6u, 0x000145f3u, 0x0000a2fau, 0x0000517du,           \
 	}
 
-/*
- * Theta plane: atan2(gy, gx) as a 16-bit binary angle (65536 == 2 pi),
- * by CORDIC in vectoring mode: shifts and adds only. The left half-plane is
- * folded onto the right by a half turn first, so the iterations start
- * within their +-99.7 degree convergence range. (0, 0) gives 0.
+/* 1 / prod(sqrt(1 + 2^-2i)), i < 12, the inverse CORDIC gain, in Q0.16. */
+#define ZT_CORDIC_INV_GAIN_Q16 39797u
+/* The CORDIC x is |g| * gain << ZT_CORDIC_PRESHIFT; it is taken >> 14 (16 bits)
+ * before the gain multiply so the product fits 32 bits.
  */
-static inline uint16_t zt_theta(int32_t gx, int32_t gy)
+#define ZT_CORDIC_MAG_SHIFT 14
+
+/*
+ * Polar form of the gradient, by CORDIC in vectoring mode: shifts and adds
+ * only, one shared datapath for both planes.
+ *   theta: atan2(gy, gx) as a 16-bit binary angle (65536 == 2 pi); (0,0) -> 0.
+ *   mag:   |g| in Q9.4, within 1 LSB of sqrt(gx^2 + gy^2), at most ZT_MAG_MAX.
+ * The left half-plane is folded onto the right by a half turn first, so the
+ * iterations start within their +-99.7 degree convergence range. Written
+ * branch-free (selects, not jumps) so compilers vectorize it.
+ */
+static inline void zt_polar(int32_t gx, int32_t gy, uint16_t *mag,
+			    uint16_t *theta)
 {
 	static const uint32_t atan_table[ZT_CORDIC_ITERATIONS] =
 		ZT_CORDIC_ATAN_TABLE;
-	int32_t x = gx, y = gy;
-	uint32_t angle = 0;
+	const int32_t left = gx < 0;
+	int32_t x = (left ? -gx : gx) * (1 << ZT_CORDIC_PRESHIFT);
+	int32_t y = (left ? -gy : gy) * (1 << ZT_CORDIC_PRESHIFT);
+	uint32_t angle = left ? 0x80000000u : 0u;
+	uint32_t m;
 	int i;
 
-	if (x < 0) {
-		x = -x;
-		y = -y;
-		angle = 0x80000000u;
-	}
-	x *= 1 << ZT_CORDIC_PRESHIFT;
-	y *= 1 << ZT_CORDIC_PRESHIFT;
+	ZT_UNROLL_LOOP
 	for (i = 0; i < ZT_CORDIC_ITERATIONS; i++) {
-		int32_t xs = x >> i, ys = y >> i;
+		ZT_UNROLL_BODY
+		const int32_t xs = x >> i, ys = y >> i;
+		const int32_t down = y > 0;
 
-		if (y > 0) {
-			x += ys;
-			y -= xs;
-			angle += atan_table[i];
-		} else {
-			x -= ys;
-			y += xs;
-			angle -= atan_table[i];
-		}
+		x += down ? ys : -ys;
+		y -= down ? xs : -xs;
+		angle += down ? atan_table[i] : 0u - atan_table[i];
 	}
-	if (gx == 0 && gy == 0)
-		return 0;
-	return (uint16_t)((angle + 0x8000u) >> 16);
+	m = ((uint32_t)x >> ZT_CORDIC_MAG_SHIFT) * ZT_CORDIC_INV_GAIN_Q16;
+	*mag = (uint16_t)((m + (1u << (2 * ZT_CORDIC_PRESHIFT - ZT_CORDIC_MAG_SHIFT - 1))) >>
+			  (2 * ZT_CORDIC_PRESHIFT - ZT_CORDIC_MAG_SHIFT));
+	*theta = (gx | gy) ? (uint16_t)((angle + 0x8000u) >> 16) : 0;
+}
+
+/* The magnitude plane alone (same datapath as zt_polar). */
+static inline uint16_t zt_magnitude(int32_t gx, int32_t gy)
+{
+	uint16_t mag, theta;
+
+	zt_polar(gx, gy, &mag, &theta);
+	return mag;
+}
+
+/* The theta plane alone (same datapath as zt_polar). */
+static inline uint16_t zt_theta(int32_t gx, int32_t gy)
+{
+	uint16_t mag, theta;
+
+	zt_polar(gx, gy, &mag, &theta);
+	return theta;
 }
 
 /* Border rule for every stage: coordinates outside the frame are clamped

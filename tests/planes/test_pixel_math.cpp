@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include <zynqtag/pixel.h>
 
@@ -36,29 +37,49 @@ TEST(PixelMath, ThetaWithinTenthOfADegreeExhaustive) {
     EXPECT_EQ(zt_theta(0, 0), 0);
 }
 
-TEST(PixelMath, MagnitudeIsRoundedSqrtExhaustive) {
-    long mismatches = 0;
+TEST(PixelMath, MagnitudeWithinOneLsbExhaustive) {
+    double worst = 0;
+    long exact_count = 0, total = 0;
     uint32_t largest = 0;
     for (int32_t gy = -ZT_GRAD_MAX; gy <= ZT_GRAD_MAX; ++gy) {
         for (int32_t gx = -ZT_GRAD_MAX; gx <= ZT_GRAD_MAX; ++gx) {
             const double exact = std::sqrt(double(gx) * gx + double(gy) * gy);
             const uint16_t m = zt_magnitude(gx, gy);
-            // round half up; exact halves cannot occur for integer n (n = r^2 + r + 1/4)
-            if (m != static_cast<uint16_t>(std::floor(exact + 0.5)))
-                ++mismatches;
+            worst = std::fmax(worst, std::fabs(m - exact));
+            exact_count += m == static_cast<uint16_t>(std::floor(exact + 0.5));
+            ++total;
             largest = m > largest ? m : largest;
         }
     }
-    EXPECT_EQ(mismatches, 0);
+    std::printf("magnitude: worst error %.4f LSB; %.3f%% equal to round(sqrt)\n", worst,
+                100.0 * exact_count / total);
+    EXPECT_LT(worst, 1.0);
     EXPECT_EQ(largest, ZT_MAG_MAX);
 }
 
+TEST(PixelMath, PolarEqualsSeparateFunctions) {
+    for (int32_t gy = -ZT_GRAD_MAX; gy <= ZT_GRAD_MAX; gy += 7)
+        for (int32_t gx = -ZT_GRAD_MAX; gx <= ZT_GRAD_MAX; gx += 3) {
+            uint16_t m, t;
+            zt_polar(gx, gy, &m, &t);
+            ASSERT_EQ(m, zt_magnitude(gx, gy));
+            ASSERT_EQ(t, zt_theta(gx, gy));
+        }
+}
+
 TEST(PixelMath, ThetaQuadrants) {
-    EXPECT_EQ(zt_theta(100, 0), 0);
-    EXPECT_EQ(zt_theta(0, 100), 16384);  // +y is down the image: a quarter turn
-    EXPECT_EQ(zt_theta(-100, 0), 32768);
-    EXPECT_EQ(zt_theta(0, -100), 49152);
-    EXPECT_EQ(zt_theta(100, 100), 8192);
+    // +y is down the image: (0, 100) is a quarter turn. Within 6 units (0.033 deg).
+    const int32_t cases[][3] = {{100, 0, 0},        {0, 100, 16384}, {-100, 0, 32768},
+                                {0, -100, 49152},   {100, 100, 8192}, {-4080, -4080, 40960},
+                                {4080, -1, 65535}};
+    for (const auto& c : cases) {
+        int d = zt_theta(c[0], c[1]) - c[2];
+        d = (d + 98304) % 65536 - 32768;  // wrap into [-32768, 32768)
+        EXPECT_LE(std::abs(d), 6) << c[0] << "," << c[1];
+    }
+    EXPECT_EQ(zt_theta(0, 0), 0);
+    EXPECT_EQ(zt_magnitude(0, 0), 0);
+    EXPECT_EQ(zt_magnitude(4080, 4080), ZT_MAG_MAX);
 }
 
 TEST(PixelMath, BlurCoefficientsAreANormalisedGaussian) {

@@ -5,16 +5,16 @@
 //   2. horizontal 7-tap pass over those sums -> one line of B (Q8.4), padded by
 //      one replicated column on each side, kept in a ring of three lines;
 //   3. per output line: central differences of the three B lines, then
-//      magnitude, theta and the 8-bit blurred plane, each in its own loop.
+//      magnitude and theta (one CORDIC for both) and the 8-bit blurred plane.
 // The pixel header's functions are branch-free, so each loop becomes SIMD code
-// (SSE2/AVX2 through target_clones on x86-64, NEON on ARM). tests/planes checks
+// (SSE2, AVX2 or AVX-512 through target_clones on x86-64, NEON on ARM). tests/planes checks
 // with -fopt-info-vec that they do, and that the result equals the reference.
 #include <algorithm>
 
 #include <zynqtag/cpu_planes.hpp>
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define ZT_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#define ZT_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #else
 #define ZT_SIMD_CLONES
 #endif
@@ -64,6 +64,14 @@ ZT_SIMD_CLONES void theta_line(const uint16_t* __restrict up, const uint16_t* __
                                uint16_t* __restrict theta) {
     for (int x = 0; x < w; ++x)  // ZT_VECTORIZE
         theta[x] = zt_theta(zt_gradient(mid[x + 1], mid[x - 1]), zt_gradient(down[x], up[x]));
+}
+
+ZT_SIMD_CLONES void polar_line(const uint16_t* __restrict up, const uint16_t* __restrict mid,
+                               const uint16_t* __restrict down, int w, uint16_t* __restrict mag,
+                               uint16_t* __restrict theta) {
+    for (int x = 0; x < w; ++x)  // ZT_VECTORIZE
+        zt_polar(zt_gradient(mid[x + 1], mid[x - 1]), zt_gradient(down[x], up[x]), &mag[x],
+                 &theta[x]);
 }
 
 ZT_SIMD_CLONES void blur_line(const uint16_t* __restrict mid, int w, uint8_t* __restrict blur) {
@@ -118,9 +126,12 @@ void CpuPlanes::compute_rows(const GrayView& in, const zt_blur_coefs& k, const P
         const uint16_t* up = b_line(y - 1);
         const uint16_t* mid = b_line(y);
         const uint16_t* down = b_line(y + 1);
-        if (!out.mag.empty())
+        // one CORDIC gives both planes; alone, each costs the same
+        if (!out.mag.empty() && !out.theta.empty())
+            polar_line(up, mid, down, w, out.mag.row(y), out.theta.row(y));
+        else if (!out.mag.empty())
             magnitude_line(up, mid, down, w, out.mag.row(y));
-        if (!out.theta.empty())
+        else if (!out.theta.empty())
             theta_line(up, mid, down, w, out.theta.row(y));
         if (!out.blur.empty())
             blur_line(mid, w, out.blur.row(y));
