@@ -1,0 +1,7 @@
+# zynqtag-planes: the pixel front on one image, planes written as pictures.
+if(ZT_CROSS_ARMHF)
+  return()
+endif()
+add_executable(zynqtag-planes main.cpp)
+target_link_libraries(zynqtag-planes PRIVATE zynqtag zt_warnings ${OpenCV_LIBS})
+target_include_directories(zynqtag-planes PRIVATE ${OpenCV_INCLUDE_DIRS})

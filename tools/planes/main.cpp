@@ -1,0 +1,214 @@
+// zynqtag-planes: runs the pixel front (blur, gradient magnitude, theta) on
+// images and writes each plane as a picture, plus statistics. With --raw it also
+// writes the planes as raw little-endian files, byte for byte what the driver's
+// CAPTURE buffers hold, for comparison with the device.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <zynqtag/cpu_planes.hpp>
+#include <zynqtag/error.hpp>
+
+namespace {
+
+const char* kUsage =
+    "usage: zynqtag-planes [options] IMAGE...\n"
+    "  --out DIR       where to write NAME-blur.png, NAME-magnitude.png, NAME-theta.png\n"
+    "                  (default: the current directory)\n"
+    "  --sigma S       blur sigma in pixels, 0..2 (default 0.8)\n"
+    "  --impl NAME     optimized (default) or reference\n"
+    "  --raw           also write NAME.{blur,mag,theta}.raw (u8 / u16 little endian,\n"
+    "                  lines packed without padding)\n"
+    "  --gray-raw WxH  read IMAGE as raw 8-bit gray of that size instead of a picture\n";
+
+struct Stats {
+    double min = 1e300, max = -1e300, mean = 0;
+};
+
+template <class T>
+Stats stats(const zt::PlaneView<T>& p) {
+    Stats s;
+    double sum = 0;
+    for (int y = 0; y < p.height; ++y)
+        for (int x = 0; x < p.width; ++x) {
+            const double v = p.at(x, y);
+            s.min = std::fmin(s.min, v);
+            s.max = std::fmax(s.max, v);
+            sum += v;
+        }
+    s.mean = sum / (double(p.width) * p.height);
+    return s;
+}
+
+void write_png(const std::string& path, const cv::Mat& m) {
+    if (!cv::imwrite(path, m))
+        throw zt::IoError(path + ": cannot write the picture");
+}
+
+template <class T>
+void write_raw(const std::string& path, const zt::PlaneView<T>& p) {
+    std::ofstream f(path, std::ios::binary);
+    for (int y = 0; y < p.height && f; ++y)
+        f.write(reinterpret_cast<const char*>(p.row(y)), static_cast<std::streamsize>(sizeof(T)) * p.width);
+    if (!f)
+        throw zt::IoError(path + ": cannot write: " + std::strerror(errno));
+}
+
+cv::Mat load(const std::string& path, const std::string& gray_raw) {
+    if (!gray_raw.empty()) {
+        int w = 0, h = 0;
+        if (std::sscanf(gray_raw.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0)
+            throw zt::InvalidArgument("--gray-raw '" + gray_raw + "': expected WxH");
+        std::ifstream f(path, std::ios::binary);
+        if (!f)
+            throw zt::IoError(path + ": cannot open: " + std::strerror(errno));
+        cv::Mat m(h, w, CV_8U);
+        f.read(reinterpret_cast<char*>(m.data), static_cast<std::streamsize>(w) * h);
+        if (f.gcount() != static_cast<std::streamsize>(w) * h)
+            throw zt::IoError(path + ": shorter than " + gray_raw + " bytes of gray");
+        return m;
+    }
+    cv::Mat m = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    if (m.empty())
+        throw zt::IoError(path + ": cannot read the image (missing, unreadable or not a picture)");
+    return m;
+}
+
+std::string stem(const std::string& path) {
+    std::string s = path.substr(path.find_last_of('/') + 1);
+    const auto dot = s.find_last_of('.');
+    return dot == std::string::npos ? s : s.substr(0, dot);
+}
+
+void run(const std::string& path, const std::string& out, double sigma, bool reference, bool raw,
+         const std::string& gray_raw) {
+    const cv::Mat img = load(path, gray_raw);
+    zt::PlaneSet planes;
+    planes.resize(img.cols, img.rows);
+    const zt::GrayView in{img.data, img.cols, img.rows, static_cast<std::ptrdiff_t>(img.step)};
+    const zt_blur_coefs k = zt::blur_coefs_for_sigma(sigma);
+    if (reference)
+        zt::planes_reference(in, k, planes.out());
+    else
+        zt::CpuPlanes().compute(in, k, planes.out());
+
+    const std::string base = out + "/" + stem(path);
+    const auto b = planes.blur.view();
+    const auto m = planes.mag.view();
+    const auto t = planes.theta.view();
+    cv::Mat blur(b.height, b.width, CV_8U, b.data, static_cast<std::size_t>(b.stride));
+    cv::Mat mag16(m.height, m.width, CV_16U, m.data, static_cast<std::size_t>(m.stride));
+    cv::Mat theta16(t.height, t.width, CV_16U, t.data, static_cast<std::size_t>(t.stride));
+    write_png(base + "-blur.png", blur);
+    // Magnitude for the eye: gray levels per two pixels (Q9.4 / 16), saturated at 255.
+    cv::Mat mag8;
+    mag16.convertTo(mag8, CV_8U, 1.0 / 16.0);
+    write_png(base + "-magnitude.png", mag8);
+    // Theta for the eye: hue = direction, brightness = magnitude.
+    cv::Mat hsv(t.height, t.width, CV_8UC3);
+    for (int y = 0; y < t.height; ++y)
+        for (int x = 0; x < t.width; ++x)
+            hsv.at<cv::Vec3b>(y, x) = {static_cast<uchar>(t.at(x, y) * 180u >> 16), 255,
+                                       mag8.at<uchar>(y, x)};
+    cv::Mat bgr;
+    cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+    write_png(base + "-theta.png", bgr);
+    if (raw) {
+        write_raw(base + ".blur.raw", b);
+        write_raw(base + ".mag.raw", m);
+        write_raw(base + ".theta.raw", t);
+    }
+
+    const Stats sb = stats(b), sm = stats(m);
+    long strong = 0;
+    double dir[4] = {0, 0, 0, 0};  // strong pixels per quadrant of theta
+    for (int y = 0; y < m.height; ++y)
+        for (int x = 0; x < m.width; ++x)
+            if (m.at(x, y) >= 16 * 16) {  // >= 16 gray levels across two pixels
+                ++strong;
+                dir[t.at(x, y) >> 14] += 1;
+            }
+    std::printf("%s: %dx%d, sigma %.2f (coefficients %u %u %u %u /1024), %s backend\n", path.c_str(),
+                img.cols, img.rows, sigma, k.c[0], k.c[1], k.c[2], k.c[3],
+                reference ? "reference" : "optimized CPU");
+    std::printf("  blurred    min %3.0f  max %3.0f  mean %7.2f\n", sb.min, sb.max, sb.mean);
+    std::printf("  magnitude  min %3.0f  max %4.0f  mean %7.2f  (Q9.4: /16 = gray levels per 2 px)\n",
+                sm.min, sm.max, sm.mean);
+    std::printf("  theta      %ld strong-edge pixels (>= 16 gray levels): %.1f%% right, %.1f%% down, "
+                "%.1f%% left, %.1f%% up\n",
+                strong, strong ? 100 * dir[0] / strong : 0, strong ? 100 * dir[1] / strong : 0,
+                strong ? 100 * dir[2] / strong : 0, strong ? 100 * dir[3] / strong : 0);
+    std::printf("  wrote %s-{blur,magnitude,theta}.png%s\n", base.c_str(),
+                raw ? " and .{blur,mag,theta}.raw" : "");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::string out = ".", gray_raw;
+    double sigma = 0.8;
+    bool reference = false, raw = false;
+    std::vector<std::string> images;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto value = [&]() -> std::string {
+            if (i + 1 >= argc) {
+                std::fprintf(stderr, "zynqtag-planes: %s needs a value\n%s", a.c_str(), kUsage);
+                std::exit(2);
+            }
+            return argv[++i];
+        };
+        if (a == "--out") {
+            out = value();
+        } else if (a == "--sigma") {
+            const std::string v = value();
+            char* end = nullptr;
+            sigma = std::strtod(v.c_str(), &end);
+            if (v.empty() || *end) {
+                std::fprintf(stderr, "zynqtag-planes: --sigma '%s' is not a number\n", v.c_str());
+                return 2;
+            }
+        } else if (a == "--impl") {
+            const std::string v = value();
+            if (v != "optimized" && v != "reference") {
+                std::fprintf(stderr, "zynqtag-planes: --impl must be optimized or reference\n");
+                return 2;
+            }
+            reference = v == "reference";
+        } else if (a == "--raw") {
+            raw = true;
+        } else if (a == "--gray-raw") {
+            gray_raw = value();
+        } else if (a == "-h" || a == "--help") {
+            std::fputs(kUsage, stdout);
+            return 0;
+        } else if (!a.empty() && a[0] == '-') {
+            std::fprintf(stderr, "zynqtag-planes: unknown option %s\n%s", a.c_str(), kUsage);
+            return 2;
+        } else {
+            images.push_back(a);
+        }
+    }
+    if (images.empty()) {
+        std::fputs(kUsage, stderr);
+        return 2;
+    }
+    int failed = 0;
+    for (const auto& path : images) {
+        try {
+            run(path, out, sigma, reference, raw, gray_raw);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "zynqtag-planes: %s\n", e.what());
+            ++failed;
+        }
+    }
+    return failed ? 1 : 0;
+}
