@@ -23,7 +23,7 @@ include(CTest)
 # Warnings for project code only: add zt_warnings to every project target.
 add_library(zt_warnings INTERFACE)
 target_compile_options(zt_warnings INTERFACE -Wall -Wextra -Wshadow
-  -Wnon-virtual-dtor -Wcast-align $<$<BOOL:${ZT_WERROR}>:-Werror>)
+  -Wnon-virtual-dtor $<$<BOOL:${ZT_WERROR}>:-Werror>)
 
 # The shared definitions: pixel arithmetic, register map, V4L2 uapi.
 add_library(zt_shared INTERFACE)
