@@ -1,4 +1,6 @@
 # Tests of the pixel front's one definition and its CPU backends.
+add_executable(zt_planes_selfcheck planes_selfcheck.cpp)
+target_link_libraries(zt_planes_selfcheck PRIVATE zynqtag zt_warnings)
 if(ZT_CROSS_ARMHF)
   return()
 endif()
@@ -15,4 +17,19 @@ gtest_discover_tests(zt_test_planes PROPERTIES TIMEOUT 600)
 add_test(NAME planes.optimized_loops_vectorize
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_vectorized.sh ${CMAKE_CXX_COMPILER}
           ${PROJECT_SOURCE_DIR}/lib/src/planes/planes_optimized.cpp
+          -I${PROJECT_SOURCE_DIR}/include -I${PROJECT_SOURCE_DIR}/lib/include)
+
+# The armhf (NEON) build gives the same planes as the host: `make test` cross-builds
+# into build-armhf/ before ctest runs; the binary runs under qemu-arm user mode.
+set(ZT_ARMHF_BIN ${PROJECT_SOURCE_DIR}/build-armhf/bin CACHE PATH "armhf build's bin directory")
+add_test(NAME planes.armhf_matches_host
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/armhf_matches_host.sh $<TARGET_FILE:zt_planes_selfcheck>
+          ${ZT_ARMHF_BIN}/zt_planes_selfcheck)
+
+# ... and for the Cortex-A9's NEON with the armhf cross compiler.
+find_program(ZT_ARM_CXX arm-linux-gnueabihf-g++ REQUIRED)
+add_test(NAME planes.optimized_loops_vectorize_neon
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_vectorized.sh ${ZT_ARM_CXX}
+          ${PROJECT_SOURCE_DIR}/lib/src/planes/planes_optimized.cpp
+          -mcpu=cortex-a9 -mfpu=neon -mfloat-abi=hard
           -I${PROJECT_SOURCE_DIR}/include -I${PROJECT_SOURCE_DIR}/lib/include)
