@@ -27,8 +27,8 @@
 #include <optional>
 #include <string>
 
-#include <zynqtag/image.hpp>
 #include <zynqtag/pixel.h>
+#include <zynqtag/image.hpp>
 
 namespace zt {
 
@@ -69,8 +69,8 @@ struct AccelConfig {
 // frame has been dequeued.
 struct DmabufFrame {
     int fd = -1;
-    std::size_t offset = 0;      // of the first pixel
-    std::ptrdiff_t stride = 0;   // bytes per line
+    std::size_t offset = 0;     // of the first pixel
+    std::ptrdiff_t stride = 0;  // bytes per line
     int width = 0;
     int height = 0;
 };
@@ -91,7 +91,7 @@ class Backend;
 // A completed frame. Move-only; its buffers return to the accelerator when it
 // is destroyed or release()d. Its plane views and fds are valid until then.
 class Output {
-public:
+  public:
     Output() = default;
     Output(Output&& o) noexcept;
     Output& operator=(Output&& o) noexcept;
@@ -112,7 +112,7 @@ public:
     void copy_to(const PlanesOut& out) const;
     void release();
 
-private:
+  private:
     friend class detail::Backend;
     detail::Backend* backend_ = nullptr;
     int slot_ = -1;
@@ -123,7 +123,7 @@ private:
 };
 
 class Accelerator {
-public:
+  public:
     // Opens the backend the config asks for. Auto takes the zynqtag device
     // when it is there and opens, else the CPU; description() says which and
     // why. An explicit V4l2 backend that fails throws.
@@ -140,8 +140,8 @@ public:
 
     // Synchronous: one frame, planes back.
     void process(const GrayView& in, const PlanesOut& out);  // copies in and out
-    Output process(const GrayView& in);                       // copies in
-    Output process(const DmabufFrame& in);                    // zero-copy when possible
+    Output process(const GrayView& in);                      // copies in
+    Output process(const DmabufFrame& in);                   // zero-copy when possible
 
     // Pipelined. queue() takes a free slot (throws zt::Error when all
     // in_flight slots are queued or held by Outputs); a memory frame is copied
@@ -160,7 +160,7 @@ public:
 
     AccelStats stats() const;
 
-private:
+  private:
     explicit Accelerator(std::unique_ptr<detail::Backend> backend);
     std::unique_ptr<detail::Backend> backend_;
 };

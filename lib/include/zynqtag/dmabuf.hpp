@@ -31,7 +31,7 @@ struct DmabufBuffer {
 };
 
 class DmabufAllocator {
-public:
+  public:
     virtual ~DmabufAllocator() = default;
     // A width x height buffer of bytes_per_pixel (1 or 2) with the stride the
     // allocator chose (at least the line, a multiple of 8).
@@ -41,7 +41,7 @@ public:
 
 // DRM dumb buffers (DRM_IOCTL_MODE_CREATE_DUMB) exported with PRIME.
 class DrmDumbAllocator : public DmabufAllocator {
-public:
+  public:
     // path: a DRM node ("/dev/dri/card0"); empty: the first card whose driver
     // is `driver` (default "vgem"). Throws DeviceError when there is none.
     explicit DrmDumbAllocator(const std::string& path = {}, const std::string& driver = "vgem");
@@ -50,7 +50,7 @@ public:
     // The first /dev/dri/card* whose DRM driver is `driver`, or "".
     static std::string find(const std::string& driver);
 
-private:
+  private:
     UniqueFD fd_;
     std::string path_;
     std::string name_;
@@ -58,13 +58,13 @@ private:
 
 // A dma-buf heap: /dev/dma_heap/<heap>.
 class DmaHeapAllocator : public DmabufAllocator {
-public:
+  public:
     explicit DmaHeapAllocator(const std::string& heap = "system");
     DmabufBuffer allocate(int width, int height, int bytes_per_pixel) override;
     const std::string& name() const override { return name_; }
     static std::vector<std::string> available();  // heap names present, may be empty
 
-private:
+  private:
     UniqueFD fd_;
     std::string path_;
     std::string name_;
@@ -73,7 +73,7 @@ private:
 // A CPU mapping of a whole dmabuf (does not own the fd; the mapping keeps the
 // buffer alive until unmapped).
 class DmabufMap {
-public:
+  public:
     enum Access : unsigned { kRead = 1, kWrite = 2, kReadWrite = 3 };
 
     DmabufMap() = default;
@@ -94,7 +94,7 @@ public:
     int fd() const { return fd_; }
     bool mapped() const { return addr_ != nullptr; }
 
-private:
+  private:
     void unmap() noexcept;
     void* addr_ = nullptr;
     std::size_t size_ = 0;
@@ -103,7 +103,7 @@ private:
 
 // begin() on construction, end() on destruction.
 class DmabufAccess {
-public:
+  public:
     DmabufAccess(const DmabufMap& map, DmabufMap::Access access) : map_(map), access_(access) {
         map_.begin(access_);
     }
@@ -111,7 +111,7 @@ public:
     DmabufAccess(const DmabufAccess&) = delete;
     DmabufAccess& operator=(const DmabufAccess&) = delete;
 
-private:
+  private:
     const DmabufMap& map_;
     DmabufMap::Access access_;
 };

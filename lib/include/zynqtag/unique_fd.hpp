@@ -9,7 +9,7 @@
 namespace zt {
 
 class UniqueFD {
-public:
+  public:
     UniqueFD() = default;
     explicit UniqueFD(int fd) noexcept : fd_(fd) {}
     UniqueFD(UniqueFD&& o) noexcept : fd_(o.release()) {}
@@ -32,12 +32,12 @@ public:
     }
     void reset(int fd = -1) noexcept;
 
-private:
+  private:
     int fd_ = -1;
 };
 
 class SharedFD {
-public:
+  public:
     SharedFD() = default;
     explicit SharedFD(UniqueFD fd);
     int get() const noexcept { return fd_ ? fd_->get() : -1; }
@@ -46,7 +46,7 @@ public:
     // A new descriptor of the same open file; throws zt::Error on failure.
     UniqueFD dup() const;
 
-private:
+  private:
     std::shared_ptr<UniqueFD> fd_;
 };
 
