@@ -42,30 +42,37 @@ fdtget "$tree" "$node" compatible >/dev/null 2>&1 || die "$tree has no node $nod
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-# Errors, with the file name taken out so that base and tree compare.
-errors() { # dtb -> normalised error lines (a message and its "From schema" line)
-	dt-validate -m -s "$schema" "$1" >"$tmp/out" 2>&1 || true
+# One dt-validate run per tree: -m reports nodes whose compatible matches no
+# schema, -M lists the schemas each node matched. The file name is taken out
+# so that base and tree compare; continuation lines join their message.
+validate() { # dtb -> normalised lines
+	dt-validate -m -M -s "$schema" "$1" >"$tmp/out" 2>&1 || true
 	sed -e "s|$(realpath "$1")|TREE|g" -e "s|$1|TREE|g" -e 's/:[0-9]*:[0-9]*: /: /' "$tmp/out" |
 		awk '/^\t/ { line = line " " substr($0, 2); next }
 		     { if (line != "") print line; line = $0 }
 		     END { if (line != "") print line }' | sort -u
 }
-errors "$tree" >"$tmp/tree.err"
+validate "$tree" >"$tmp/tree.all"
+grep -v ': matched on schema(s)' "$tmp/tree.all" >"$tmp/tree.err" || true
 if [ -n "$base" ]; then
-	errors "$base" >"$tmp/base.err"
-	comm -23 "$tmp/tree.err" "$tmp/base.err" >"$tmp/new.err"
+	# The base's errors, cached beside it (several trees share one base).
+	cache=$base.dt-check-errors
+	if [ ! -f "$cache" ] || [ "$cache" -ot "$base" ] || [ "$cache" -ot "$schema" ]; then
+		validate "$base" | grep -v ': matched on schema(s)' >"$cache.tmp" || true
+		mv "$cache.tmp" "$cache"
+	fi
+	comm -23 "$tmp/tree.err" "$cache" >"$tmp/new.err"
 else
 	cp "$tmp/tree.err" "$tmp/new.err"
 fi
 
 # Was the node really checked against the zynqtag binding?
 id=http://devicetree.org/schemas/media/zynqtag,fpga-core.yaml#
-dt-validate -M -s "$schema" "$tree" >"$tmp/match" 2>&1 || true
-matched=$(awk -v n="$node" -v id="$id" '
-	index($0, ": " n ": matched on schema(s)") { inblk = 1; next }
-	inblk && /^\t/ { if ($1 == id) found = 1; next }
-	{ inblk = 0 }
-	END { print found ? "yes" : "no" }' "$tmp/match")
+if grep -F -- "TREE: $node: matched on schema(s)" "$tmp/tree.all" | grep -qF -- " $id"; then
+	matched=yes
+else
+	matched=no
+fi
 
 if [ -z "$negative" ]; then
 	if [ -s "$tmp/new.err" ]; then
