@@ -1,0 +1,20 @@
+# Detector tests on rendered scenes, compared with ground truth and libapriltag.
+add_library(zt_detect_scene STATIC scene.cpp)
+target_link_libraries(zt_detect_scene PUBLIC ${OpenCV_LIBS} apriltag apriltag-utils PRIVATE zt_warnings)
+target_include_directories(zt_detect_scene SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS} /usr/include/apriltag)
+
+add_executable(zt-test-detect test_detect.cpp)
+target_link_libraries(zt-test-detect PRIVATE zynqtag zt_detect_scene zt_warnings GTest::gtest_main)
+include(GoogleTest)
+gtest_discover_tests(zt-test-detect DISCOVERY_TIMEOUT 60 PROPERTIES LABELS detect)
+
+# allocation counting replaces the global operator new/malloc: its own program
+add_executable(zt-test-detect-alloc test_alloc.cpp)
+target_link_libraries(zt-test-detect-alloc PRIVATE zynqtag zt_detect_scene zt_warnings GTest::gtest_main)
+gtest_discover_tests(zt-test-detect-alloc DISCOVERY_TIMEOUT 60 PROPERTIES LABELS detect)
+
+# zynqtag-detect end to end: JSON output, unreadable files, --draw
+add_test(NAME detect.cli COMMAND ${CMAKE_COMMAND}
+  -DDETECT=$<TARGET_FILE:zynqtag-detect> -DSCENE=$<TARGET_FILE:zt-test-detect>
+  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
+set_tests_properties(detect.cli PROPERTIES LABELS detect)

@@ -1,0 +1,10 @@
+# zynqtag-detect: detection on images and videos (OpenCV for reading them,
+# so host only; the armhf detector is exercised by tests/armhf).
+if(ZT_CROSS_ARMHF)
+  return()
+endif()
+add_executable(zynqtag-detect main.cpp)
+target_link_libraries(zynqtag-detect PRIVATE zynqtag zt_warnings ${OpenCV_LIBS})
+target_include_directories(zynqtag-detect PRIVATE ${OpenCV_INCLUDE_DIRS})
+# the detect mode of zynqtag-bench compares with libapriltag
+target_link_libraries(zynqtag-bench PRIVATE apriltag)
