@@ -56,6 +56,26 @@ sys.exit(1 if errs else 0)
 PY
 ); then ok "binding vs pixel.h/regs.h: $msg"; else bad "binding vs pixel.h/regs.h: $msg"; fi
 
+# 2b. dt-doc-validate has teeth: broken copies of the binding must be refused.
+bad_binding() { # expected-message, python statement on b (the binding as a dict)
+	local want=$1 edit=$2 dir=$out/bad-binding msg
+	rm -rf "$dir" && mkdir -p "$dir/media"
+	python3 - "$root/devicetree/bindings/media/zynqtag,fpga-core.yaml" "$dir/media/zynqtag,fpga-core.yaml" "$edit" <<'PY'
+import sys, yaml
+b = yaml.safe_load(open(sys.argv[1]))
+exec(sys.argv[3])
+yaml.safe_dump(b, open(sys.argv[2], 'w'), sort_keys=False)
+PY
+	msg=$(dt-doc-validate -u "$dir" "$dir/media/zynqtag,fpga-core.yaml" 2>&1)
+	if grep -qF -- "$want" <<<"$msg"; then ok "dt-doc-validate refuses a binding with: $edit"
+	else bad "dt-doc-validate did not refuse ($edit) with '$want': $msg"; fi
+	rm -rf "$dir"
+}
+bad_binding "Vendor specific properties must have a type and description" \
+	"del b['properties']['zynqtag,max-width']['description']"
+bad_binding "relative path/filename doesn't match" \
+	"b['\$id'] = 'http://devicetree.org/schemas/zynqtag.yaml#'"
+
 # 3. The binding's own example.
 run "$check" -s "$schema" -n /example-0/zynqtag@43c00000 "$out/example/zynqtag,fpga-core.dtb"
 
