@@ -1,0 +1,82 @@
+# Vitis HLS flow of the zynqtag core (Vitis HLS 2022.2 or later).
+#
+#   cd hls && vitis_hls -f run_hls.tcl          (or: make -C hls ip)
+#
+# Steps, switched by environment variables (1 = run, 0 = skip):
+#   CSIM    C simulation: the testbench tests/hls/zt_core_tb.cpp against the
+#           CPU reference (lib/src/planes)                          default 1
+#   CSYNTH  C synthesis                                              default 1
+#   COSIM   C/RTL co-simulation (testbench with --quick: small frames) default 0
+#   EXPORT  export the IP for Vivado's catalog                       default 1
+# Target:
+#   ZT_BOARD      snickerdoodle (xc7z010clg400-1, default) | black (xc7z020clg400-3)
+#   ZT_CLOCK_MHZ  clock of the core, FCLK_CLK0: 100 (default) or 150
+# The testbench links libapriltag (Debian: libapriltag-dev); ZT_APRILTAG_INC and
+# ZT_APRILTAG_LIB override its include and library directories.
+#
+# Output: zt_core_<board>/solution_<mhz>mhz/ (reports under syn/report, the IP
+# under impl/ip, zipped as impl/export.zip).
+
+proc env_or {name default} {
+    if {[info exists ::env($name)] && $::env($name) ne ""} { return $::env($name) }
+    return $default
+}
+
+set here [file dirname [file normalize [info script]]]
+set root [file dirname $here]
+
+set CSIM   [env_or CSIM 1]
+set CSYNTH [env_or CSYNTH 1]
+set COSIM  [env_or COSIM 0]
+set EXPORT [env_or EXPORT 1]
+set board  [env_or ZT_BOARD snickerdoodle]
+set mhz    [env_or ZT_CLOCK_MHZ 100]
+
+switch -- $board {
+    snickerdoodle { set part xc7z010clg400-1 }
+    black         { set part xc7z020clg400-3 }
+    default       { error "ZT_BOARD=$board: use snickerdoodle (xc7z010clg400-1) or black (xc7z020clg400-3)" }
+}
+if {$mhz != 100 && $mhz != 150} {
+    error "ZT_CLOCK_MHZ=$mhz: the block design and the docs budget 100 or 150 MHz"
+}
+
+set inc "-I$root/include -I$root/kernel/uapi -I$here"
+set tb_inc "$inc -I$root/lib/include -I[env_or ZT_APRILTAG_INC /usr/include/apriltag]"
+set tb_ld "-L[env_or ZT_APRILTAG_LIB /usr/lib/x86_64-linux-gnu] -lapriltag -lpthread -lm"
+
+open_project -reset zt_core_$board
+set_top zt_core
+add_files $here/zt_core.cpp -cflags "-std=c++14 $inc"
+add_files -tb $root/tests/hls/zt_core_tb.cpp -cflags "-std=c++17 $tb_inc"
+foreach f {planes_reference.cpp planes_args.cpp error.cpp} {
+    add_files -tb $root/lib/src/planes/$f -cflags "-std=c++17 $tb_inc"
+}
+
+open_solution -reset solution_${mhz}mhz -flow_target vivado
+set_part $part
+create_clock -period [expr {1000.0 / $mhz}] -name default
+set_clock_uncertainty 12.5%
+
+# 32-bit AXI addresses (the Zynq-7000's): each pointer argument is one 8-byte
+# register slot, as include/zynqtag/regs.h lays them out (tests/hls/regmap_check
+# fails if this line goes).
+config_interface -m_axi_addr64=false
+# Streams between the DATAFLOW processes are FIFOs of the depths set in the source.
+config_dataflow -default_channel fifo
+config_export -format ip_catalog -rtl verilog -vendor zynqtag -library hls \
+    -version 1.0 -display_name "zynqtag pixel front (blur, magnitude, theta)"
+
+if {$CSIM} {
+    csim_design -ldflags $tb_ld
+}
+if {$CSYNTH} {
+    csynth_design
+}
+if {$COSIM} {
+    cosim_design -argv "--quick" -ldflags $tb_ld -trace_level none
+}
+if {$EXPORT} {
+    export_design -format ip_catalog -output $here/zt_core_$board/zt_core_ip.zip
+}
+exit

@@ -1,0 +1,455 @@
+// zynqtag HLS core: one DATAFLOW pass from an 8-bit gray frame in DDR to the
+// blurred, magnitude and theta planes in DDR, one pixel per clock.
+//
+//   read_frame -> unpack_pixels -> blur_vertical -> blur_horizontal
+//     -> gradient_window -+-> pack_blur ----------------------> write_plane (blur)
+//                         +-> polar_stage -+-> pack_u16 -> write_plane (mag)
+//                                          +-> pack_u16 -> write_plane (theta)
+//
+// The per-pixel arithmetic is include/zynqtag/pixel.h's, called as is; this file
+// only moves pixels: line buffers, windows, borders, beats and bursts. Formats
+// (pixel.h): pixel Q8.0, vertical sum Q8.10 (18 bits), blurred B Q8.4 (12 bits),
+// gradients Q9.4 signed (13 bits), magnitude Q9.4, theta binary angle.
+//
+// Borders are replicated (the spec's rule for the blur and for the gradient on
+// the blurred image). Each windowed stage runs its loop over the frame plus its
+// own lag, so it emits exactly width x height values:
+//   blur_vertical    (height + 3) x width    outputs lag inputs by 3 lines
+//   blur_horizontal  height x (width + 3)    outputs lag inputs by 3 columns
+//   gradient_window  (height + 1) x (width + 1)   1 line and 1 column
+// The missing lines/columns past the bottom/right edge are the last real ones
+// (replicate); those before the top/left edge come from filling the line buffer
+// or window with the first real value.
+#include "zt_core.hpp"
+
+static_assert(ZT_HLS_MAX_WIDTH == ZT_MAX_WIDTH && ZT_HLS_MIN_WIDTH == ZT_MIN_WIDTH,
+              "config limits follow pixel.h");
+static_assert(ZT_HLS_MAX_HEIGHT == ZT_MAX_HEIGHT && ZT_HLS_MIN_HEIGHT == ZT_MIN_HEIGHT,
+              "config limits follow pixel.h");
+static_assert(ZT_HLS_BEAT_BYTES == ZT_HW_BEAT_BYTES, "64-bit beats, as regs.h says");
+static_assert(ZT_HLS_MAX_BEATS_U8 == (ZT_HLS_MAX_WIDTH + 7) / 8, "beats of a gray line");
+static_assert(ZT_HLS_MAX_BEATS_U16 == (2 * ZT_HLS_MAX_WIDTH + 7) / 8, "beats of a 16-bit line");
+static_assert(ZT_BLUR_TAPS == 7 && ZT_BLUR_RADIUS == 3, "the windows are built for 7 taps");
+// Widths of the internal values, for valid coefficients (unit gain in Q0.10).
+static_assert(255u * ZT_COEF_ONE < (1u << 18), "vertical sum fits 18 bits");
+static_assert(ZT_BLUR_MAX < (1u << 12), "blurred value fits 12 bits");
+
+#ifndef __SYNTHESIS__
+#include <stdexcept>
+#include <string>
+#endif
+
+namespace {
+
+typedef ap_uint<18> zt_vsum_t;  // vertical 7-tap sum, Q8.10
+typedef ap_uint<12> zt_blur_t;  // blurred value B, Q8.4
+
+// Central differences at one pixel, Q9.4 signed (13 bits used).
+struct zt_grad_t {
+    int16_t gx;
+    int16_t gy;
+};
+
+const unsigned kLag = ZT_BLUR_RADIUS;  // lines/columns of the 7-tap window's lag
+
+// The Q0.10 coefficients from the COEF01/COEF23 registers.
+zt_blur_coefs unpack_coefs(uint32_t coef01, uint32_t coef23) {
+    zt_blur_coefs k;
+    k.c[0] = static_cast<uint16_t>(coef01 & ZT_REG_COEF_LO_MASK);
+    k.c[1] = static_cast<uint16_t>(coef01 >> ZT_REG_COEF_HI_SHIFT);
+    k.c[2] = static_cast<uint16_t>(coef23 & ZT_REG_COEF_LO_MASK);
+    k.c[3] = static_cast<uint16_t>(coef23 >> ZT_REG_COEF_HI_SHIFT);
+    return k;
+}
+
+// ---------------------------------------------------------------------------
+// Memory side: bursts of 64-bit beats.
+// ---------------------------------------------------------------------------
+
+// One burst per line: ceil(width / 8) beats from src + y * stride.
+void read_frame(const zt_beat_t* src, uint16_t width, uint16_t height, uint32_t stride,
+                hls::stream<zt_beat_t>& out) {
+    const uint32_t beats = (uint32_t{width} + 7) / 8;
+    const uint32_t stride_beats = stride / ZT_HLS_BEAT_BYTES;
+    uint32_t base = 0;
+READ_LINES:
+    for (uint16_t y = 0; y < height; ++y) {
+#pragma HLS LOOP_TRIPCOUNT min = 16 max = 2048 avg = 480
+    READ_BEATS:
+        for (uint32_t b = 0; b < beats; ++b) {
+#pragma HLS PIPELINE II = 1
+#pragma HLS LOOP_TRIPCOUNT min = 2 max = 256 avg = 80
+            out.write(src[base + b]);
+        }
+        base += stride_beats;
+    }
+}
+
+// One burst per line of `beats` beats to dst + y * stride. A disabled plane's
+// stream is drained without a single memory access.
+void write_plane(hls::stream<zt_beat_t>& in, zt_beat_t* dst, uint16_t height, uint32_t beats,
+                 uint32_t stride, bool enable) {
+    const uint32_t stride_beats = stride / ZT_HLS_BEAT_BYTES;
+    uint32_t base = 0;
+    if (enable) {
+    WRITE_LINES:
+        for (uint16_t y = 0; y < height; ++y) {
+#pragma HLS LOOP_TRIPCOUNT min = 16 max = 2048 avg = 480
+        WRITE_BEATS:
+            for (uint32_t b = 0; b < beats; ++b) {
+#pragma HLS PIPELINE II = 1
+#pragma HLS LOOP_TRIPCOUNT min = 2 max = 512 avg = 160
+                dst[base + b] = in.read();
+            }
+            base += stride_beats;
+        }
+    } else {
+        const uint32_t total = uint32_t{height} * beats;
+    DRAIN_BEATS:
+        for (uint32_t i = 0; i < total; ++i) {
+#pragma HLS PIPELINE II = 1
+#pragma HLS LOOP_TRIPCOUNT min = 32 max = 1048576 avg = 76800
+            in.read();
+        }
+    }
+}
+
+// Beats to pixels: 8 per beat, the tail of a line's last beat dropped.
+void unpack_pixels(hls::stream<zt_beat_t>& in, uint16_t width, uint16_t height,
+                   hls::stream<uint8_t>& out) {
+    const uint32_t total = uint32_t{width} * height;
+    uint64_t beat = 0;
+    uint16_t x = 0;
+UNPACK:
+    for (uint32_t i = 0; i < total; ++i) {
+#pragma HLS PIPELINE II = 1
+#pragma HLS LOOP_TRIPCOUNT min = 256 max = 4194304 avg = 307200
+        const unsigned lane = x & 7u;
+        if (lane == 0)
+            beat = in.read().to_uint64();
+        out.write(static_cast<uint8_t>(beat >> (8 * lane)));
+        x = x + 1u == width ? uint16_t{0} : static_cast<uint16_t>(x + 1u);
+    }
+}
+
+// Values to beats, kLanes per beat; a line's last beat is closed early and its
+// unused lanes are zero (so the core never writes past the line rounded up to
+// a beat).
+template <unsigned kLanes, unsigned kBits, class T>
+void pack_lanes(T value, uint16_t x, uint16_t width, T (&lanes)[kLanes],
+                hls::stream<zt_beat_t>& out) {
+#pragma HLS INLINE
+    const unsigned lane = x % kLanes;
+    lanes[lane] = value;
+    if (lane == kLanes - 1 || x + 1u == width) {
+        uint64_t beat = 0;
+    PACK_LANES:
+        for (unsigned i = 0; i < kLanes; ++i) {
+#pragma HLS UNROLL
+            const uint64_t v = i <= lane ? uint64_t{lanes[i]} : 0;
+            beat |= v << (kBits * i);
+        }
+        out.write(zt_beat_t(beat));
+    }
+}
+
+// Blurred plane: B (Q8.4) rounded to 8 bits, 8 pixels per beat.
+void pack_blur(hls::stream<zt_blur_t>& in, uint16_t width, uint16_t height,
+               hls::stream<zt_beat_t>& out) {
+    const uint32_t total = uint32_t{width} * height;
+    uint8_t lanes[8];
+#pragma HLS ARRAY_PARTITION variable = lanes complete
+    uint16_t x = 0;
+PACK_BLUR:
+    for (uint32_t i = 0; i < total; ++i) {
+#pragma HLS PIPELINE II = 1
+#pragma HLS LOOP_TRIPCOUNT min = 256 max = 4194304 avg = 307200
+        const uint8_t v = zt_blur_to_u8(in.read().to_uint());
+        pack_lanes<8, 8>(v, x, width, lanes, out);
+        x = x + 1u == width ? uint16_t{0} : static_cast<uint16_t>(x + 1u);
+    }
+}
+
+// Magnitude and theta planes: 16-bit values, 4 per beat.
+void pack_u16(hls::stream<uint16_t>& in, uint16_t width, uint16_t height,
+              hls::stream<zt_beat_t>& out) {
+    const uint32_t total = uint32_t{width} * height;
+    uint16_t lanes[4];
+#pragma HLS ARRAY_PARTITION variable = lanes complete
+    uint16_t x = 0;
+PACK_U16:
+    for (uint32_t i = 0; i < total; ++i) {
+#pragma HLS PIPELINE II = 1
+#pragma HLS LOOP_TRIPCOUNT min = 256 max = 4194304 avg = 307200
+        pack_lanes<4, 16>(in.read(), x, width, lanes, out);
+        x = x + 1u == width ? uint16_t{0} : static_cast<uint16_t>(x + 1u);
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Pixel side: line buffers, windows and the shared per-pixel arithmetic.
+// ---------------------------------------------------------------------------
+
+// Vertical 7-tap pass on 8-bit pixels: Q8.10 sums. Six line buffers hold the
+// six lines above the incoming one; each is a BRAM read and written once per
+// clock at the same column (the lines shift up per column, so no row-index
+// multiplexers are needed). Above the top, the lines are filled with line 0;
+// below the bottom, the newest line (line height-1) is fed in again.
+void blur_vertical(hls::stream<uint8_t>& in, uint16_t width, uint16_t height, uint32_t coef01,
+                   uint32_t coef23, hls::stream<zt_vsum_t>& out) {
+    uint8_t lines[ZT_BLUR_TAPS - 1][ZT_HLS_MAX_WIDTH];
+#pragma HLS ARRAY_PARTITION variable = lines complete dim = 1
+#pragma HLS BIND_STORAGE variable = lines type = ram_s2p impl = bram
+#pragma HLS DEPENDENCE variable = lines type = inter dependent = false
+    const zt_blur_coefs k = unpack_coefs(coef01, coef23);
+    const uint32_t total = (uint32_t{height} + kLag) * width;
+    uint16_t r = 0, x = 0;  // r: incoming line, output line r - 3
+VBLUR:
+    for (uint32_t i = 0; i < total; ++i) {
+#pragma HLS PIPELINE II = 1
+#pragma HLS LOOP_TRIPCOUNT min = 304 max = 4200448 avg = 309120
+        const uint8_t newest = r < height ? in.read() : lines[ZT_BLUR_TAPS - 2][x];
+        uint32_t taps[ZT_BLUR_TAPS];
+#pragma HLS ARRAY_PARTITION variable = taps complete
+    VBLUR_TAPS:
+        for (unsigned t = 0; t < ZT_BLUR_TAPS - 1; ++t) {
+#pragma HLS UNROLL
+            taps[t] = r == 0 ? newest : lines[t][x];
+        }
+        taps[ZT_BLUR_TAPS - 1] = newest;
+    VBLUR_SHIFT:
+        for (unsigned t = 0; t < ZT_BLUR_TAPS - 1; ++t) {
+#pragma HLS UNROLL
+            lines[t][x] = static_cast<uint8_t>(taps[t + 1]);
+        }
+        if (r >= kLag)
+            out.write(zt_vsum_t(zt_blur_tap7(taps, &k)));
+        if (x + 1u == width) {
+            x = 0;
+            ++r;
+        } else {
+            ++x;
+        }
+    }
+}
+
+// Horizontal 7-tap pass on the Q8.10 sums, then rounding to B (Q8.4). A 7-wide
+// shift register; at the start of a line it is filled with the first sum, past
+// the end the last sum is shifted in again.
+void blur_horizontal(hls::stream<zt_vsum_t>& in, uint16_t width, uint16_t height, uint32_t coef01,
+                     uint32_t coef23, hls::stream<zt_blur_t>& out) {
+    uint32_t window[ZT_BLUR_TAPS] = {};
+#pragma HLS ARRAY_PARTITION variable = window complete
+    const zt_blur_coefs k = unpack_coefs(coef01, coef23);
+    const uint32_t line = uint32_t{width} + kLag;
+    const uint32_t total = uint32_t{height} * line;
+    uint16_t c = 0;  // incoming column, output column c - 3
+HBLUR:
+    for (uint32_t i = 0; i < total; ++i) {
+#pragma HLS PIPELINE II = 1
+#pragma HLS LOOP_TRIPCOUNT min = 304 max = 4200448 avg = 308640
+        const uint32_t newest = c < width ? in.read().to_uint() : window[ZT_BLUR_TAPS - 1];
+    HBLUR_SHIFT:
+        for (unsigned t = 0; t < ZT_BLUR_TAPS - 1; ++t) {
+#pragma HLS UNROLL
+            window[t] = c == 0 ? newest : window[t + 1];
+        }
+        window[ZT_BLUR_TAPS - 1] = newest;
+        if (c >= kLag)
+            out.write(zt_blur_t(zt_blur_finish(zt_blur_tap7(window, &k))));
+        c = c + 1u == line ? uint16_t{0} : static_cast<uint16_t>(c + 1u);
+    }
+}
+
+// 3x3 window on B for the central differences. Two line buffers of 12-bit B;
+// the window's newest column is (above, centre, below) = lines y-1, y, y+1 of
+// the output line y = r - 1. Top: the first line fills all three rows; bottom:
+// line height-1 is fed in again; left: the first column fills the window; right:
+// the last column is repeated.
+void gradient_window(hls::stream<zt_blur_t>& in, uint16_t width, uint16_t height,
+                     hls::stream<zt_blur_t>& blurred, hls::stream<zt_grad_t>& grad) {
+    uint16_t lines[2][ZT_HLS_MAX_WIDTH];
+#pragma HLS ARRAY_PARTITION variable = lines complete dim = 1
+#pragma HLS BIND_STORAGE variable = lines type = ram_s2p impl = bram
+#pragma HLS DEPENDENCE variable = lines type = inter dependent = false
+    uint16_t win[3][3] = {};  // [row above/centre/below][column left/centre/right]
+#pragma HLS ARRAY_PARTITION variable = win complete dim = 0
+    const uint32_t line = uint32_t{width} + 1;
+    const uint32_t total = (uint32_t{height} + 1) * line;
+    uint16_t r = 0, c = 0;
+GRAD:
+    for (uint32_t i = 0; i < total; ++i) {
+#pragma HLS PIPELINE II = 1
+#pragma HLS LOOP_TRIPCOUNT min = 289 max = 4198401 avg = 308481
+        uint16_t col[3];
+#pragma HLS ARRAY_PARTITION variable = col complete
+        if (c < width) {
+            const uint16_t below = r < height ? static_cast<uint16_t>(in.read()) : lines[1][c];
+            col[0] = r == 0 ? below : lines[0][c];
+            col[1] = r == 0 ? below : lines[1][c];
+            col[2] = below;
+            lines[0][c] = col[1];
+            lines[1][c] = col[2];
+        } else {
+            col[0] = win[0][2];
+            col[1] = win[1][2];
+            col[2] = win[2][2];
+        }
+    GRAD_SHIFT:
+        for (unsigned k = 0; k < 3; ++k) {
+#pragma HLS UNROLL
+            win[k][0] = c == 0 ? col[k] : win[k][1];
+            win[k][1] = c == 0 ? col[k] : win[k][2];
+            win[k][2] = col[k];
+        }
+        if (r >= 1 && c >= 1) {
+            zt_grad_t g;
+            g.gx = static_cast<int16_t>(zt_gradient(win[1][2], win[1][0]));
+            g.gy = static_cast<int16_t>(zt_gradient(win[2][1], win[0][1]));
+            blurred.write(zt_blur_t(win[1][1]));
+            grad.write(g);
+        }
+        if (c + 1u == line) {
+            c = 0;
+            ++r;
+        } else {
+            ++c;
+        }
+    }
+}
+
+// Magnitude and theta from one CORDIC (zt_polar: 12 vectoring iterations,
+// shifts and adds, then one constant gain multiply), unrolled in the pipeline;
+// no division.
+void polar_stage(hls::stream<zt_grad_t>& in, uint16_t width, uint16_t height,
+                 hls::stream<uint16_t>& mag_out, hls::stream<uint16_t>& theta_out) {
+    const uint32_t total = uint32_t{width} * height;
+POLAR:
+    for (uint32_t i = 0; i < total; ++i) {
+#pragma HLS PIPELINE II = 1
+#pragma HLS LOOP_TRIPCOUNT min = 256 max = 4194304 avg = 307200
+        const zt_grad_t g = in.read();
+        uint16_t mag = 0, theta = 0;
+        zt_polar(g.gx, g.gy, &mag, &theta);
+        mag_out.write(mag);
+        theta_out.write(theta);
+    }
+}
+
+#ifndef __SYNTHESIS__
+// Host check: after a frame every FIFO is empty, else a producer and its
+// consumer disagree on the element count (a hang or a stale value in hardware).
+template <class T>
+void expect_drained(const hls::stream<T>& s, const char* name) {
+    if (!s.empty())
+        throw std::logic_error(std::string("zt_core: stream ") + name + " holds " +
+                               std::to_string(s.size()) + " elements after the frame");
+}
+#endif
+
+void zt_core_dataflow(uint16_t width, uint16_t height, uint32_t src_stride, uint32_t blur_stride,
+                      uint32_t mag_stride, uint32_t theta_stride, uint32_t coef01, uint32_t coef23,
+                      bool blur_on, bool mag_on, bool theta_on, uint32_t beats_u8,
+                      uint32_t beats_u16, const zt_beat_t* src, zt_beat_t* blur, zt_beat_t* mag,
+                      zt_beat_t* theta) {
+#pragma HLS DATAFLOW
+    hls::stream<zt_beat_t> src_beats("src_beats");
+    hls::stream<uint8_t> pixels("pixels");
+    hls::stream<zt_vsum_t> vsums("vsums");
+    hls::stream<zt_blur_t> blurred("blurred");
+    hls::stream<zt_blur_t> centre("centre");
+    hls::stream<zt_grad_t> grad("grad");
+    hls::stream<uint16_t> mag_values("mag_values");
+    hls::stream<uint16_t> theta_values("theta_values");
+    hls::stream<zt_beat_t> blur_beats("blur_beats");
+    hls::stream<zt_beat_t> mag_beats("mag_beats");
+    hls::stream<zt_beat_t> theta_beats("theta_beats");
+#pragma HLS STREAM variable = src_beats depth = 32
+#pragma HLS STREAM variable = pixels depth = 16
+#pragma HLS STREAM variable = vsums depth = 16
+#pragma HLS STREAM variable = blurred depth = 16
+#pragma HLS STREAM variable = centre depth = 16
+#pragma HLS STREAM variable = grad depth = 16
+#pragma HLS STREAM variable = mag_values depth = 16
+#pragma HLS STREAM variable = theta_values depth = 16
+#pragma HLS STREAM variable = blur_beats depth = 32
+#pragma HLS STREAM variable = mag_beats depth = 32
+#pragma HLS STREAM variable = theta_beats depth = 32
+
+    read_frame(src, width, height, src_stride, src_beats);
+    unpack_pixels(src_beats, width, height, pixels);
+    blur_vertical(pixels, width, height, coef01, coef23, vsums);
+    blur_horizontal(vsums, width, height, coef01, coef23, blurred);
+    gradient_window(blurred, width, height, centre, grad);
+    pack_blur(centre, width, height, blur_beats);
+    polar_stage(grad, width, height, mag_values, theta_values);
+    pack_u16(mag_values, width, height, mag_beats);
+    pack_u16(theta_values, width, height, theta_beats);
+    write_plane(blur_beats, blur, height, beats_u8, blur_stride, blur_on);
+    write_plane(mag_beats, mag, height, beats_u16, mag_stride, mag_on);
+    write_plane(theta_beats, theta, height, beats_u16, theta_stride, theta_on);
+
+#ifndef __SYNTHESIS__
+    expect_drained(src_beats, "src_beats");
+    expect_drained(pixels, "pixels");
+    expect_drained(vsums, "vsums");
+    expect_drained(blurred, "blurred");
+    expect_drained(centre, "centre");
+    expect_drained(grad, "grad");
+    expect_drained(mag_values, "mag_values");
+    expect_drained(theta_values, "theta_values");
+    expect_drained(blur_beats, "blur_beats");
+    expect_drained(mag_beats, "mag_beats");
+    expect_drained(theta_beats, "theta_beats");
+#endif
+}
+
+}  // namespace
+
+// Top function. Every argument is pinned to its offset in include/zynqtag/regs.h
+// (checked by tests/hls/regmap_check.cpp); pointers are 32-bit (run_hls.tcl sets
+// config_interface -m_axi_addr64=false), so each argument takes one 8-byte slot.
+// Four m_axi bundles, one per plane: in a DATAFLOW region each adapter belongs
+// to one process, and each writer keeps its own bursts in flight; the block
+// design merges them onto S_AXI_HP0 with one AXI SmartConnect.
+void zt_core(uint32_t width, uint32_t height, uint32_t src_stride, uint32_t blur_stride,
+             uint32_t mag_stride, uint32_t theta_stride, uint32_t coef01, uint32_t coef23,
+             uint32_t planes, const zt_beat_t* src, zt_beat_t* blur, zt_beat_t* mag,
+             zt_beat_t* theta) {
+#pragma HLS INTERFACE mode = ap_ctrl_hs port = return
+#pragma HLS INTERFACE mode = s_axilite port = return bundle = control
+#pragma HLS INTERFACE mode = s_axilite port = width bundle = control offset = 0x10
+#pragma HLS INTERFACE mode = s_axilite port = height bundle = control offset = 0x18
+#pragma HLS INTERFACE mode = s_axilite port = src_stride bundle = control offset = 0x20
+#pragma HLS INTERFACE mode = s_axilite port = blur_stride bundle = control offset = 0x28
+#pragma HLS INTERFACE mode = s_axilite port = mag_stride bundle = control offset = 0x30
+#pragma HLS INTERFACE mode = s_axilite port = theta_stride bundle = control offset = 0x38
+#pragma HLS INTERFACE mode = s_axilite port = coef01 bundle = control offset = 0x40
+#pragma HLS INTERFACE mode = s_axilite port = coef23 bundle = control offset = 0x48
+#pragma HLS INTERFACE mode = s_axilite port = planes bundle = control offset = 0x50
+#pragma HLS INTERFACE mode = s_axilite port = src bundle = control offset = 0x58
+#pragma HLS INTERFACE mode = s_axilite port = blur bundle = control offset = 0x60
+#pragma HLS INTERFACE mode = s_axilite port = mag bundle = control offset = 0x68
+#pragma HLS INTERFACE mode = s_axilite port = theta bundle = control offset = 0x70
+#pragma HLS INTERFACE mode = m_axi port = src bundle = gmem_src offset = slave depth = \
+    65536 max_read_burst_length = 16 num_read_outstanding = 8 max_write_burst_length = \
+        2 num_write_outstanding = 1
+#pragma HLS INTERFACE mode = m_axi port = blur bundle = gmem_blur offset = slave depth = \
+    65536 max_write_burst_length = 16 num_write_outstanding = 8 max_read_burst_length =  \
+        2 num_read_outstanding = 1
+#pragma HLS INTERFACE mode = m_axi port = mag bundle = gmem_mag offset = slave depth =  \
+    65536 max_write_burst_length = 16 num_write_outstanding = 8 max_read_burst_length = \
+        2 num_read_outstanding = 1
+#pragma HLS INTERFACE mode = m_axi port = theta bundle = gmem_theta offset = slave depth = \
+    65536 max_write_burst_length = 16 num_write_outstanding = 8 max_read_burst_length =    \
+        2 num_read_outstanding = 1
+
+    if (!zt_core_args_valid(width, height, src_stride, blur_stride, mag_stride, theta_stride,
+                            coef01, coef23, planes))
+        return;
+    zt_core_dataflow(static_cast<uint16_t>(width), static_cast<uint16_t>(height), src_stride,
+                     blur_stride, mag_stride, theta_stride, coef01, coef23,
+                     (planes & ZT_REG_PLANES_BLUR) != 0, (planes & ZT_REG_PLANES_MAG) != 0,
+                     (planes & ZT_REG_PLANES_THETA) != 0, zt_core_line_bytes(width, 1) / 8,
+                     zt_core_line_bytes(width, 2) / 8, src, blur, mag, theta);
+}

@@ -1,0 +1,11 @@
+# HLS core (hls/): its C simulation and register-map check, without the Xilinx
+# tools. `make test` runs the same tests through ctest (label "hls"), so nothing
+# is added to TEST_PREREQS. The Vitis/Vivado flows are `make -C hls ip|bitstream`.
+
+HLS_CSIM_TARGETS := zt_hls_csim zt_hls_regmap_check
+
+# Re-configures first: a build tree made before tests/hls/ existed does not know it.
+hls-csim: $(BUILD)/CMakeCache.txt
+	cmake -S . -B $(BUILD) > /dev/null
+	cmake --build $(BUILD) -j $(JOBS) --target $(HLS_CSIM_TARGETS)
+	cd $(BUILD) && ctest --output-on-failure -L hls

@@ -1,0 +1,56 @@
+# The HLS core proven without the Xilinx tools: its C simulation (the top function
+# compiled by g++ against the project's stand-ins for hls::stream and ap_uint,
+# compared bit for bit with the CPU reference) and the register-map agreement
+# check between the HLS source's s_axilite pragmas and include/zynqtag/regs.h.
+# `make hls-csim` runs only these (ctest label "hls"). Host only.
+if(ZT_CROSS_ARMHF)
+  return()
+endif()
+
+find_package(apriltag CONFIG REQUIRED)
+
+# The HLS source carries `#pragma HLS ...` and loop labels for Vitis HLS; g++
+# does not know those pragmas and sees the labels as unused. Linked after
+# zt_warnings so these two switches win over its -Wall; every other warning of
+# zt_warnings stays an error in the HLS code too.
+add_library(zt_hls_pragmas INTERFACE)
+target_compile_options(zt_hls_pragmas INTERFACE -Wno-unknown-pragmas -Wno-unused-label)
+
+# The core as plain C++ (csim build). Optimized at every build type: the
+# largest frame runs 4 million pixels through every stage.
+add_library(zt_hls_core STATIC ${PROJECT_SOURCE_DIR}/hls/zt_core.cpp)
+target_include_directories(zt_hls_core PUBLIC ${PROJECT_SOURCE_DIR}/hls)
+target_link_libraries(zt_hls_core PUBLIC zt_shared PRIVATE zt_warnings zt_hls_pragmas)
+target_compile_options(zt_hls_core PRIVATE -O2)
+
+add_executable(zt_hls_csim zt_core_tb.cpp)
+target_link_libraries(zt_hls_csim PRIVATE zt_hls_core zynqtag apriltag::apriltag zt_warnings
+                      zt_hls_pragmas)
+target_compile_options(zt_hls_csim PRIVATE -O2)
+
+# Two entries so ctest -j2 runs the two 2048x2048 frames beside the rest.
+add_test(NAME hls.csim COMMAND zt_hls_csim --skip max)
+add_test(NAME hls.csim_max_frame COMMAND zt_hls_csim --only max)
+set_tests_properties(hls.csim hls.csim_max_frame PROPERTIES LABELS hls TIMEOUT 900)
+
+# Register map: the real sources must agree; the self-test proves the check
+# catches every kind of disagreement (altered copies of the same sources).
+add_executable(zt_hls_regmap_check regmap_check.cpp)
+target_link_libraries(zt_hls_regmap_check PRIVATE zt_shared zt_warnings)
+set(ZT_HLS_REGMAP_FILES
+  --hls ${PROJECT_SOURCE_DIR}/hls/zt_core.cpp
+  --regs ${PROJECT_SOURCE_DIR}/include/zynqtag/regs.h
+  --tcl ${PROJECT_SOURCE_DIR}/hls/run_hls.tcl)
+add_test(NAME hls.regmap COMMAND zt_hls_regmap_check ${ZT_HLS_REGMAP_FILES})
+add_test(NAME hls.regmap_selftest COMMAND zt_hls_regmap_check --self-test ${ZT_HLS_REGMAP_FILES})
+# And once from outside the program: a copy of the HLS source with one offset
+# moved must make the check fail.
+add_test(NAME hls.regmap_catches_altered_copy
+  COMMAND ${CMAKE_COMMAND} -DCHECK=$<TARGET_FILE:zt_hls_regmap_check>
+          -DHLS=${PROJECT_SOURCE_DIR}/hls/zt_core.cpp
+          -DREGS=${PROJECT_SOURCE_DIR}/include/zynqtag/regs.h
+          -DTCL=${PROJECT_SOURCE_DIR}/hls/run_hls.tcl
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/zt_core_altered.cpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/regmap_altered.cmake)
+set_tests_properties(hls.regmap hls.regmap_selftest hls.regmap_catches_altered_copy
+  PROPERTIES LABELS hls TIMEOUT 60)
