@@ -36,6 +36,9 @@ tree=$1
 for f in "$schema" "$tree" ${base:+"$base"}; do
 	[ -f "$f" ] || die "no such file: $f"
 done
+for f in "$tree" ${base:+"$base"}; do # dt-validate takes anything else for YAML
+	case $f in *.dtb) ;; *) die "$f: dt-validate reads a flattened tree only from a file named *.dtb (copy a .dtbo to .dtb, or apply it to a base with fdtoverlay)" ;; esac
+done
 command -v dt-validate >/dev/null || die "dt-validate not found (Debian package dt-schema; run scripts/setup.sh)"
 fdtget "$tree" "$node" compatible >/dev/null 2>&1 || die "$tree has no node $node"
 
