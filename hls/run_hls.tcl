@@ -14,8 +14,10 @@
 # The testbench links libapriltag (Debian: libapriltag-dev); ZT_APRILTAG_INC and
 # ZT_APRILTAG_LIB override its include and library directories.
 #
-# Output: zt_core_<board>/solution_<mhz>mhz/ (reports under syn/report, the IP
-# under impl/ip, zipped as impl/export.zip).
+#   ZT_OUT        output folder (default hls/build)
+# Output: $ZT_OUT/zt_core_<board>/solution_<mhz>mhz/: reports under syn/report
+# (csynth.rpt: latency and utilization), the IP under impl/ip (what
+# vivado/build_bitstream.tcl takes as ZT_IP_DIR).
 
 proc env_or {name default} {
     if {[info exists ::env($name)] && $::env($name) ne ""} { return $::env($name) }
@@ -31,6 +33,7 @@ set COSIM  [env_or COSIM 0]
 set EXPORT [env_or EXPORT 1]
 set board  [env_or ZT_BOARD snickerdoodle]
 set mhz    [env_or ZT_CLOCK_MHZ 100]
+set out    [file normalize [env_or ZT_OUT [file join $here build]]]
 
 switch -- $board {
     snickerdoodle { set part xc7z010clg400-1 }
@@ -45,6 +48,8 @@ set inc "-I$root/include -I$root/kernel/uapi -I$here"
 set tb_inc "$inc -I$root/lib/include -I[env_or ZT_APRILTAG_INC /usr/include/apriltag]"
 set tb_ld "-L[env_or ZT_APRILTAG_LIB /usr/lib/x86_64-linux-gnu] -lapriltag -lpthread -lm"
 
+file mkdir $out
+cd $out
 open_project -reset zt_core_$board
 set_top zt_core
 add_files $here/zt_core.cpp -cflags "-std=c++14 $inc"
@@ -77,6 +82,6 @@ if {$COSIM} {
     cosim_design -argv "--quick" -ldflags $tb_ld -trace_level none
 }
 if {$EXPORT} {
-    export_design -format ip_catalog -output $here/zt_core_$board/zt_core_ip.zip
+    export_design -format ip_catalog
 }
 exit

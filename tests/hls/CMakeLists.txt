@@ -54,3 +54,22 @@ add_test(NAME hls.regmap_catches_altered_copy
           -P ${CMAKE_CURRENT_SOURCE_DIR}/regmap_altered.cmake)
 set_tests_properties(hls.regmap hls.regmap_selftest hls.regmap_catches_altered_copy
   PROPERTIES LABELS hls TIMEOUT 60)
+
+# The Xilinx flows, dry-run in plain tclsh with recording stand-ins for the tool
+# commands (parts, clocks, steps, block-design wiring and addresses, names).
+find_program(ZT_TCLSH NAMES tclsh tclsh8.6)
+if(ZT_TCLSH)
+  add_test(NAME hls.tcl_flow_dry_run
+    COMMAND ${ZT_TCLSH} ${CMAKE_CURRENT_SOURCE_DIR}/tcl_flow_check.tcl ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/tcl_flow)
+else()
+  add_test(NAME hls.tcl_flow_dry_run
+    COMMAND ${CMAKE_COMMAND} -E echo "tclsh not found: scripts/setup.sh must install tcl")
+  set_tests_properties(hls.tcl_flow_dry_run PROPERTIES WILL_FAIL TRUE)
+endif()
+# Without the tools, make -C hls ip|bitstream fail and say what is missing.
+add_test(NAME hls.make_without_tools
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_without_tools.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(hls.make_without_tools PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(hls.tcl_flow_dry_run hls.make_without_tools
+  PROPERTIES LABELS hls TIMEOUT 60)

@@ -1,0 +1,93 @@
+# zynqtag HLS core: the Xilinx flows. `make test` never needs any of this; the
+# C simulation without the tools is `make hls-csim` at the top level.
+#
+#   make -C hls ip          Vitis HLS: C simulation, synthesis, IP export
+#   make -C hls cosim       Vitis HLS: C/RTL co-simulation as well
+#   make -C hls bitstream   the above, then Vivado (block design, implementation)
+#                           and bootgen: build/zynqtag-<board>.bit.bin
+#   make -C hls csim        the g++ C simulation (= make hls-csim at the top)
+#
+# Variables: BOARD=snickerdoodle (xc7z010clg400-1, default) | black (xc7z020clg400-3)
+#            CLOCK_MHZ=100 (default) | 150   CSIM=1|0   OUT=build   JOBS=2
+#            PS7_PRESET=<krtkl PS7 preset file> (optional, see vivado/zt_bd.tcl)
+
+BOARD      ?= snickerdoodle
+CLOCK_MHZ  ?= 100
+CSIM       ?= 1
+OUT        ?= build
+JOBS       ?= 2
+PS7_PRESET ?=
+
+ifeq ($(BOARD),snickerdoodle)
+NAME := zynqtag-snickerdoodle
+else ifeq ($(BOARD),black)
+NAME := zynqtag-snickerdoodle-black
+else
+$(error BOARD=$(BOARD): use snickerdoodle (xc7z010clg400-1) or black (xc7z020clg400-3))
+endif
+
+OUT_ABS  := $(abspath $(OUT))
+IP_DIR   := $(OUT_ABS)/zt_core_$(BOARD)/solution_$(CLOCK_MHZ)mhz/impl/ip
+IP_STAMP := $(IP_DIR)/component.xml
+BIT      := $(OUT_ABS)/$(NAME).bit
+BITBIN   := $(OUT_ABS)/$(NAME).bit.bin
+HLS_SRC  := zt_core.cpp zt_core.hpp zt_core_config.hpp run_hls.tcl \
+            ../include/zynqtag/pixel.h ../include/zynqtag/regs.h
+
+.PHONY: all ip cosim bitstream csim need-vitis need-bitstream-tools clean help
+all: help
+
+help:
+	@sed -n '1,14p' Makefile | sed 's/^# \{0,1\}//'
+
+# --- what is missing, said plainly ---------------------------------------------
+# Every missing tool is named (not just the first), with where it comes from.
+define need_tools
+	@missing=""; for t in $(1); do command -v $$t >/dev/null 2>&1 || missing="$$missing $$t"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "make -C hls $(2): not on PATH:$$missing"; \
+	  echo "  vitis_hls: AMD Vitis HLS 2022.2 or later with Zynq-7000 device support;"; \
+	  echo "             source <install>/Vitis_HLS/<version>/settings64.sh"; \
+	  echo "             (2023.2 and later: <install>/Vitis/<version>/settings64.sh)"; \
+	  echo "  vivado, bootgen: AMD Vivado 2022.2 or later (bootgen ships with it);"; \
+	  echo "             source <install>/Vivado/<version>/settings64.sh"; \
+	  echo "  Then run this again. The C simulation needs none of them: make hls-csim, make test."; \
+	  exit 1; fi
+endef
+
+need-vitis:
+	$(call need_tools,vitis_hls,ip)
+need-bitstream-tools:
+	$(call need_tools,vitis_hls vivado bootgen,bitstream)
+
+# --- Vitis HLS ------------------------------------------------------------------
+ip: need-vitis $(IP_STAMP)
+
+$(IP_STAMP): $(HLS_SRC) ../tests/hls/zt_core_tb.cpp
+	ZT_BOARD=$(BOARD) ZT_CLOCK_MHZ=$(CLOCK_MHZ) ZT_OUT=$(OUT_ABS) CSIM=$(CSIM) CSYNTH=1 \
+	  COSIM=0 EXPORT=1 vitis_hls -f run_hls.tcl
+	@test -f $@ || { echo "make -C hls ip: Vitis HLS finished without exporting $@"; exit 1; }
+
+cosim: need-vitis
+	ZT_BOARD=$(BOARD) ZT_CLOCK_MHZ=$(CLOCK_MHZ) ZT_OUT=$(OUT_ABS) CSIM=$(CSIM) CSYNTH=1 \
+	  COSIM=1 EXPORT=1 vitis_hls -f run_hls.tcl
+
+# --- Vivado + bootgen -------------------------------------------------------------
+# All three tools are checked before the (long) HLS run starts.
+bitstream: need-bitstream-tools $(BITBIN)
+
+$(BIT): $(IP_STAMP) vivado/zt_bd.tcl vivado/build_bitstream.tcl
+	ZT_BOARD=$(BOARD) ZT_CLOCK_MHZ=$(CLOCK_MHZ) ZT_IP_DIR=$(IP_DIR) ZT_OUT=$(OUT_ABS) \
+	  ZT_JOBS=$(JOBS) ZT_PS7_PRESET=$(PS7_PRESET) \
+	  vivado -mode batch -nojournal -log $(OUT_ABS)/vivado-$(NAME).log \
+	  -source vivado/build_bitstream.tcl
+
+$(BITBIN): $(BIT) scripts/make_bitbin.sh
+	scripts/make_bitbin.sh $< $@
+
+# --- without the tools ------------------------------------------------------------
+csim:
+	$(MAKE) -C .. hls-csim
+
+clean:
+	rm -rf $(OUT_ABS)

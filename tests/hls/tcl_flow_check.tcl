@@ -1,0 +1,241 @@
+# Dry run of the Xilinx Tcl flows without the Xilinx tools: hls/run_hls.tcl,
+# hls/vivado/build_bitstream.tcl and hls/vivado/zt_bd.tcl are sourced in a
+# plain tclsh whose Vitis HLS / Vivado commands are stand-ins that only record
+# their arguments. The checks then prove what the scripts would ask the tools
+# for: the right part per board, clock period, steps per variable, files that
+# exist, 32-bit m_axi addresses, and a block design with the control port on
+# M_AXI_GP0 at 0x43C00000, all masters on a 64-bit S_AXI_HP0, the interrupt on
+# IRQ_F2P, FCLK_CLK0 as the only clock, one HP master per m_axi bundle of the
+# HLS source, and bitstream names that match the device-tree overlays.
+# It cannot prove the tools accept every option: that needs Vitis and Vivado.
+#
+#   tclsh tcl_flow_check.tcl ROOT WORKDIR
+if {$argc != 2} {
+    puts stderr "usage: tclsh tcl_flow_check.tcl ROOT WORKDIR"
+    exit 2
+}
+set root [file normalize [lindex $argv 0]]
+set work [file normalize [lindex $argv 1]]
+file delete -force $work
+file mkdir $work
+
+set failures 0
+proc check {cond what} {
+    if {[uplevel 1 [list expr $cond]]} {
+        puts "ok   $what"
+    } else {
+        puts "FAIL $what"
+        incr ::failures
+    }
+}
+
+# Runs a script in a fresh interpreter with recording stand-ins for the tool
+# commands; returns the list of recorded calls {command arg...}, or
+# {ERROR message} if the script raised an error.
+proc dry_run {script env_vars stubs {preamble ""}} {
+    foreach k {CSIM CSYNTH COSIM EXPORT ZT_BOARD ZT_CLOCK_MHZ ZT_OUT ZT_IP_DIR ZT_PS7_PRESET ZT_JOBS} {
+        catch {unset ::env($k)}
+    }
+    foreach {k v} $env_vars { set ::env($k) $v }
+    set i [interp create]
+    $i eval {set ::calls {}}
+    foreach s $stubs {
+        $i eval [list proc $s args "lappend ::calls \[linsert \$args 0 $s\]; return {}"]
+    }
+    # exit must not end the checker
+    $i eval {rename exit _exit; proc exit args { lappend ::calls [list exit] }}
+    $i eval $preamble
+    if {[catch {$i eval [list source $script]} msg]} {
+        set calls [list [list ERROR $msg]]
+    } else {
+        set calls [$i eval {set ::calls}]
+    }
+    interp delete $i
+    return $calls
+}
+
+proc calls_of {calls cmd} {
+    set out {}
+    foreach c $calls {
+        if {[lindex $c 0] eq $cmd} { lappend out $c }
+    }
+    return $out
+}
+proc has_call {calls cmd} { expr {[llength [calls_of $calls $cmd]] > 0} }
+
+# ---------------------------------------------------------------------------
+# run_hls.tcl
+# ---------------------------------------------------------------------------
+set hls_stubs {open_project set_top add_files open_solution set_part create_clock
+    set_clock_uncertainty config_interface config_dataflow config_export csim_design
+    csynth_design cosim_design export_design}
+set run_hls [file join $root hls run_hls.tcl]
+
+set c [dry_run $run_hls [list ZT_OUT $work/hls-default] $hls_stubs]
+check {[lindex $c 0 0] ne "ERROR"} "run_hls.tcl (defaults) runs: [lindex $c 0]"
+check {[lindex [calls_of $c set_part] 0 1] eq "xc7z010clg400-1"} "default part is xc7z010clg400-1"
+check {[lindex [calls_of $c set_top] 0 1] eq "zt_core"} "top function is zt_core"
+set period [lindex [calls_of $c create_clock] 0 2]
+check {abs($period - 10.0) < 1e-6} "default clock period 10 ns (100 MHz), got $period"
+check {[has_call $c csim_design] && [has_call $c csynth_design] && [has_call $c export_design]} \
+    "default steps: csim, csynth, export"
+check {![has_call $c cosim_design]} "co-simulation off by default"
+set ci [join [calls_of $c config_interface]]
+check {[string match "*-m_axi_addr64=false*" $ci]} "32-bit m_axi addresses (config_interface)"
+set missing {}
+foreach a [calls_of $c add_files] {
+    set args [lrange $a 1 end]
+    if {[lindex $args 0] eq "-tb"} { set args [lrange $args 1 end] }
+    set f [lindex $args 0]
+    if {![file exists $f]} { lappend missing $f }
+}
+check {[llength [calls_of $c add_files]] >= 2 && [llength $missing] == 0} \
+    "every file run_hls.tcl adds exists ([llength [calls_of $c add_files]] files) $missing"
+set tb_added 0
+foreach a [calls_of $c add_files] {
+    if {[lindex $a 1] eq "-tb" && [string match "*zt_core_tb.cpp" [lindex $a 2]]} { set tb_added 1 }
+}
+check {$tb_added} "the csim testbench is tests/hls/zt_core_tb.cpp"
+
+set c [dry_run $run_hls [list ZT_OUT $work/hls-black ZT_BOARD black ZT_CLOCK_MHZ 150 CSIM 0 \
+    COSIM 1 EXPORT 0] $hls_stubs]
+check {[lindex [calls_of $c set_part] 0 1] eq "xc7z020clg400-3"} "ZT_BOARD=black: part xc7z020clg400-3"
+set period [lindex [calls_of $c create_clock] 0 2]
+check {abs($period - 1000.0 / 150) < 1e-3} "ZT_CLOCK_MHZ=150: period 6.667 ns, got $period"
+check {![has_call $c csim_design] && ![has_call $c export_design] && [has_call $c cosim_design]} \
+    "CSIM=0 EXPORT=0 COSIM=1 switch the steps"
+check {[string match "*--quick*" [join [calls_of $c cosim_design]]]} \
+    "co-simulation runs the testbench's --quick cases"
+
+set c [dry_run $run_hls [list ZT_OUT $work/hls-bad ZT_BOARD zedboard] $hls_stubs]
+check {[lindex $c 0 0] eq "ERROR"} "an unknown board is an error: [lindex $c 0 1]"
+
+# ---------------------------------------------------------------------------
+# build_bitstream.tcl + zt_bd.tcl
+# ---------------------------------------------------------------------------
+set viv_stubs {create_project update_ip_catalog generate_target add_files update_compile_order
+    launch_runs wait_on_run open_run report_utilization report_timing_summary
+    write_hw_platform create_bd_design apply_bd_automation connect_bd_intf_net connect_bd_net
+    assign_bd_address validate_bd_design save_bd_design current_fileset}
+set impl_dir $work/impl_1
+file mkdir $impl_dir
+set fake_ip $work/ip
+file mkdir $fake_ip
+close [open $fake_ip/component.xml w]
+close [open $impl_dir/zt_bd_wrapper.bit w]
+# Stand-ins that return values: object names pass through so the recorded
+# connections read as "cell/pin".
+set viv_preamble [string map [list @IMPL@ $impl_dir] {
+    proc create_bd_cell {args} { lappend ::calls [linsert $args 0 create_bd_cell]; return [lindex $args end] }
+    foreach p {get_bd_pins get_bd_intf_pins get_bd_addr_spaces get_bd_addr_segs get_files get_runs} {
+        proc $p {args} { return [lindex $args end] }
+    }
+    proc current_project {args} { return prj }
+    proc make_wrapper {args} { return wrapper.v }
+    proc get_timing_paths {args} { return path }
+    proc set_property {args} { lappend ::calls [linsert $args 0 set_property]; return {} }
+    proc get_property {name obj} {
+        switch -- $name { PROGRESS { return 100% } DIRECTORY { return @IMPL@ } SLACK { return 0.5 } }
+        return {}
+    }
+}]
+set bitstream_tcl [file join $root hls vivado build_bitstream.tcl]
+
+# The m_axi bundles of the HLS top, from its pragmas.
+set fh [open [file join $root hls zt_core.cpp]]
+set src [read $fh]
+close $fh
+set src [string map [list "\\\n" " "] $src]
+set bundles {}
+foreach {- b} [regexp -all -inline {mode\s*=\s*m_axi[^\n]*?bundle\s*=\s*(\w+)} $src] { lappend bundles $b }
+check {[llength $bundles] == 4} "the HLS top has 4 m_axi bundles: $bundles"
+
+foreach {board part name mhz} {snickerdoodle xc7z010clg400-1 zynqtag-snickerdoodle 100
+                               black xc7z020clg400-3 zynqtag-snickerdoodle-black 150} {
+    set out $work/viv-$board
+    set c [dry_run $bitstream_tcl [list ZT_BOARD $board ZT_CLOCK_MHZ $mhz ZT_IP_DIR $fake_ip \
+        ZT_OUT $out] $viv_stubs $viv_preamble]
+    check {[lindex $c 0 0] ne "ERROR"} "$board: build_bitstream.tcl runs: [lindex $c 0]"
+    set cp [lindex [calls_of $c create_project] 0]
+    check {[lsearch -exact $cp $part] >= 0} "$board: project part $part"
+    check {[file exists $out/$name.bit]} "$board: writes $name.bit (DT overlays load $name.bit.bin)"
+    check {[has_call $c write_hw_platform]} "$board: exports the hardware (.xsa)"
+
+    # PS7 configuration
+    set ps7 {}
+    foreach s [calls_of $c set_property] {
+        if {[lindex $s 1] eq "-dict" && [lindex $s 3] eq "ps7"} { set ps7 [lindex $s 2] }
+    }
+    set want [list CONFIG.PCW_USE_M_AXI_GP0 1 CONFIG.PCW_USE_S_AXI_HP0 1 \
+        CONFIG.PCW_S_AXI_HP0_DATA_WIDTH 64 CONFIG.PCW_USE_FABRIC_INTERRUPT 1 \
+        CONFIG.PCW_IRQ_F2P_INTR 1 CONFIG.PCW_EN_CLK0_PORT 1 CONFIG.PCW_FPGA0_PERIPHERAL_FREQMHZ $mhz]
+    foreach {k v} $want {
+        set got [expr {[dict exists $ps7 $k] ? [dict get $ps7 $k] : "(unset)"}]
+        check {$got eq $v} "$board: ps7 $k = $v (got $got)"
+    }
+    check {[lsearch -glob [join [calls_of $c create_bd_cell]] "*zynqtag:hls:zt_core:1.0*"] >= 0} \
+        "$board: the block design instantiates zynqtag:hls:zt_core:1.0"
+
+    # Connections, as unordered endpoint pairs
+    set nets {}
+    foreach n [concat [calls_of $c connect_bd_intf_net] [calls_of $c connect_bd_net]] {
+        lappend nets [lrange $n 1 end]
+    }
+    proc connected {nets a b} {
+        foreach n $nets {
+            if {[lsearch -exact $n $a] >= 0 && [lsearch -exact $n $b] >= 0} { return 1 }
+        }
+        return 0
+    }
+    check {[connected $nets ps7/M_AXI_GP0 sc_ctrl/S00_AXI] && \
+           [connected $nets sc_ctrl/M00_AXI zt_core_0/s_axi_control]} \
+        "$board: control port on M_AXI_GP0"
+    set i 0
+    foreach b $bundles {
+        check {[connected $nets zt_core_0/m_axi_$b sc_hp/S0${i}_AXI]} \
+            "$board: m_axi_$b into the HP SmartConnect (S0${i}_AXI)"
+        incr i
+    }
+    check {[connected $nets sc_hp/M00_AXI ps7/S_AXI_HP0]} "$board: SmartConnect onto S_AXI_HP0"
+    check {[connected $nets zt_core_0/interrupt ps7/IRQ_F2P]} "$board: interrupt on IRQ_F2P"
+    foreach p {ps7/M_AXI_GP0_ACLK ps7/S_AXI_HP0_ACLK zt_core_0/ap_clk sc_ctrl/aclk sc_hp/aclk} {
+        check {[connected $nets ps7/FCLK_CLK0 $p]} "$board: FCLK_CLK0 clocks $p"
+    }
+    check {[connected $nets rst_fclk0/peripheral_aresetn zt_core_0/ap_rst_n]} \
+        "$board: ap_rst_n from the FCLK0 reset"
+
+    # Addresses
+    set ctrl_ok 0
+    set hp_seen {}
+    foreach a [calls_of $c assign_bd_address] {
+        if {[lsearch -exact $a zt_core_0/s_axi_control/Reg] >= 0 && \
+            [lsearch -exact $a 0x43C00000] >= 0} { set ctrl_ok 1 }
+        if {[lsearch -exact $a ps7/S_AXI_HP0/HP0_DDR_LOWOCM] >= 0} {
+            foreach b $bundles {
+                if {[lsearch -exact $a zt_core_0/Data_m_axi_$b] >= 0} { lappend hp_seen $b }
+            }
+        }
+    }
+    check {$ctrl_ok} "$board: control registers at 0x43C00000"
+    check {[lsort $hp_seen] eq [lsort $bundles]} "$board: every master maps DDR through HP0 ($hp_seen)"
+}
+
+set c [dry_run $bitstream_tcl [list ZT_IP_DIR $work/nowhere ZT_OUT $work/viv-noip] $viv_stubs $viv_preamble]
+check {[lindex $c 0 0] eq "ERROR"} "no exported core: a clear error: [lindex $c 0 1]"
+
+# The device-tree overlays name the firmware the bitstream flow must produce.
+foreach {dtso name} {zynqtag-snickerdoodle.dtso zynqtag-snickerdoodle
+                     zynqtag-snickerdoodle-black.dtso zynqtag-snickerdoodle-black} {
+    set path [file join $root devicetree zynq $dtso]
+    if {![file exists $path]} {
+        check 0 "$dtso exists (the overlay that loads $name.bit.bin)"
+        continue
+    }
+    set fh [open $path]
+    set dt [read $fh]
+    close $fh
+    check {[string first "\"$name.bit.bin\"" $dt] >= 0} "$dtso loads $name.bit.bin"
+}
+
+puts "tcl flow dry run: $failures failure(s)"
+exit [expr {$failures == 0 ? 0 : 1}]
