@@ -1,6 +1,8 @@
 # Host tests of the accelerator API (CPU backend, V4L2 discovery and argument
 # errors), the C API compiled as C, and the no-allocation steady state. The
 # device paths run in the VM bench (tests/vm-accel, tests/vm/guest.d/accel.sh).
+# The VM guest program (armhf, library only) builds in both builds.
+add_subdirectory(vm)
 if(ZT_CROSS_ARMHF)
   return()
 endif()

@@ -200,14 +200,8 @@ class V4l2Backend final : public Backend {
                          ")");
             return;
         }
-        if (in.offset != 0) {
-            fallback(slot, in, size,
-                     ctx_[0].node.path() + ": dmabuf frame at offset " + std::to_string(in.offset) +
-                         ": the OUTPUT queue takes frames at offset 0");
-            return;
-        }
         Import& imp = import_for(st);
-        const int r = qbuf_output(ctx_[0], in.fd, size, imp.index);
+        const int r = qbuf_output(ctx_[0], in.fd, size, imp.index, in.offset);
         if (r == -ENODEV || r == -EIO)  // the device, not the buffer
             ctx_[0].node.fail("VIDIOC_QBUF(OUTPUT, DMABUF fd " + std::to_string(in.fd) + ")", -r);
         if (r < 0) {
@@ -222,7 +216,7 @@ class V4l2Backend final : public Backend {
         ++imp.busy;
         ctx_[0].out_index[slot] = imp.index;
         for (int c = 1; c < nctx_; ++c) {
-            if (int r2 = qbuf_output(ctx_[c], in.fd, size, imp.index); r2 < 0)
+            if (int r2 = qbuf_output(ctx_[c], in.fd, size, imp.index, in.offset); r2 < 0)
                 ctx_[c].node.fail("VIDIOC_QBUF(OUTPUT, DMABUF fd " + std::to_string(in.fd) + ")",
                                   -r2);
             ctx_[c].out_index[slot] = imp.index;
@@ -466,11 +460,14 @@ class V4l2Backend final : public Backend {
         queue_captures(slot);
     }
 
-    int qbuf_output(Ctx& x, int fd, std::size_t size, int index) {
+    // The driver reads the frame at data_offset (OUTPUT planes only).
+    int qbuf_output(Ctx& x, int fd, std::size_t size, int index, std::size_t offset = 0) {
         v4l2_plane pl{};
         pl.m.fd = fd;
         pl.length = static_cast<uint32_t>(size);
-        pl.bytesused = static_cast<uint32_t>(in_bpl_ * cfg_.height);
+        pl.data_offset = static_cast<uint32_t>(offset);
+        pl.bytesused = static_cast<uint32_t>(offset + static_cast<std::size_t>(in_bpl_) *
+                                                          static_cast<std::size_t>(cfg_.height));
         v4l2_buffer b{};
         b.type = kOut;
         b.memory = V4L2_MEMORY_DMABUF;

@@ -1,0 +1,607 @@
+// zt-vm-accel: the accelerator API against the zynqtag driver's hardware
+// model, inside the QEMU guest of the VM bench (tests/vm/guest.d/accel.sh).
+// Cross-built for armhf with the library only (no GTest, no OpenCV).
+//
+//   zt-vm-accel all            sync + pipelined bit-exact vs CPU, vivid camera
+//                              zero-copy, vgem fallback, dma-heap, unbind under
+//                              a running pipeline and rebind
+//   zt-vm-accel stream         pipelined frames until the device fails: exit 3
+//                              after a reported error (the rmmod test), 1 on a
+//                              wrong frame
+//   zt-vm-accel sync           one bit-exact check (after module reload)
+//   zt-vm-accel bench          fps and latency, v4l2 and cpu, sync and pipelined
+//
+// Environment (set by the bench): ZT_VIDEO, ZT_VIVID, ZT_PDEV.
+// Every check prints "check <name>: PASS|FAIL <detail>"; exit 0 when all pass.
+#include <fcntl.h>
+#include <poll.h>
+#include <unistd.h>
+
+#include <linux/videodev2.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <zynqtag/accel.hpp>
+#include <zynqtag/camera_source.hpp>
+#include <zynqtag/dmabuf.hpp>
+#include <zynqtag/error.hpp>
+
+namespace {
+
+int g_failures = 0;
+int g_checks = 0;
+
+void check(bool ok, const std::string& name, const std::string& detail = {}) {
+    ++g_checks;
+    g_failures += !ok;
+    std::printf("check %s: %s%s%s\n", name.c_str(), ok ? "PASS" : "FAIL", detail.empty() ? "" : " ",
+                detail.c_str());
+    std::fflush(stdout);
+}
+
+std::string env(const char* name) {
+    const char* v = std::getenv(name);
+    return v ? v : "";
+}
+
+zt::Image<uint8_t> test_frame(int w, int h, unsigned seed) {
+    zt::Image<uint8_t> img(w, h);
+    std::mt19937 rng(seed);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            // Edges at several angles plus noise.
+            const int v = ((x / 16 + y / 12) & 1) * 160 + ((x * 3 + y * 5) & 63) + (rng() & 15);
+            img.view().at(x, y) = static_cast<uint8_t>(v);
+        }
+    return img;
+}
+
+template <class T>
+long diff_plane(const zt::PlaneView<const T>& a, const zt::PlaneView<const T>& b) {
+    if (a.empty() != b.empty())
+        return -1;
+    if (a.empty())
+        return 0;
+    long n = 0;
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x)
+            n += a.at(x, y) != b.at(x, y);
+    return n;
+}
+
+// Differing pixels between two plane sets, over all planes (-1: a plane
+// present in one and not the other).
+long diff_planes(const zt::PlanesIn& a, const zt::PlanesIn& b) {
+    long d = 0;
+    for (long v :
+         {diff_plane(a.blur, b.blur), diff_plane(a.mag, b.mag), diff_plane(a.theta, b.theta)}) {
+        if (v < 0)
+            return -1;
+        d += v;
+    }
+    return d;
+}
+
+zt::AccelConfig config(zt::BackendKind kind, int w, int h) {
+    zt::AccelConfig c;
+    c.backend = kind;
+    c.width = w;
+    c.height = h;
+    if (kind == zt::BackendKind::V4l2)
+        c.device = env("ZT_VIDEO");
+    c.timeout_ms = 5000;  // the model runs in an emulated CPU
+    return c;
+}
+
+void cpu_planes(const zt::GrayView& in, int sigma, unsigned mask, zt::PlaneSet& out) {
+    zt::AccelConfig c = config(zt::BackendKind::Cpu, in.width, in.height);
+    c.sigma_centi = sigma;
+    c.planes = mask;
+    auto cpu = zt::Accelerator::open(c);
+    out.resize(in.width, in.height);
+    zt::Output o = cpu->process(in);
+    zt::PlanesOut dst = out.out();
+    if (!(mask & zt::kPlaneBlur))
+        dst.blur = {};
+    if (!(mask & zt::kPlaneMag))
+        dst.mag = {};
+    if (!(mask & zt::kPlaneTheta))
+        dst.theta = {};
+    o.copy_to(dst);
+}
+
+zt::PlanesIn masked_in(const zt::PlaneSet& p, unsigned mask) {
+    zt::PlanesIn in = p.in();
+    if (!(mask & zt::kPlaneBlur))
+        in.blur = {};
+    if (!(mask & zt::kPlaneMag))
+        in.mag = {};
+    if (!(mask & zt::kPlaneTheta))
+        in.theta = {};
+    return in;
+}
+
+// ------------------------------------------------------------------ checks
+
+void check_discovery() {
+    zt::AccelConfig c = config(zt::BackendKind::Auto, 640, 480);
+    c.device.clear();
+    auto acc = zt::Accelerator::open(c);
+    check(acc->kind() == zt::BackendKind::V4l2 &&
+              acc->description().find(env("ZT_VIDEO")) != std::string::npos,
+          "auto_picks_device", acc->description());
+}
+
+void check_sync() {
+    struct Case {
+        int w, h, sigma;
+        unsigned mask;
+    };
+    const Case cases[] = {{640, 480, 80, zt::kPlanesAll},      {640, 480, 0, zt::kPlanesAll},
+                          {640, 480, 200, zt::kPlanesAll},     {97, 33, 80, zt::kPlanesAll},
+                          {2048, 16, 80, zt::kPlanesGradient}, {16, 2048, 150, zt::kPlaneBlur},
+                          {320, 240, 80, zt::kPlaneTheta}};
+    unsigned seed = 1;
+    for (const Case& k : cases) {
+        const std::string name = "sync_bitexact_" + std::to_string(k.w) + "x" +
+                                 std::to_string(k.h) + "_sigma" + std::to_string(k.sigma) +
+                                 "_planes" + std::to_string(k.mask);
+        try {
+            zt::AccelConfig c = config(zt::BackendKind::V4l2, k.w, k.h);
+            c.sigma_centi = k.sigma;
+            c.planes = k.mask;
+            auto acc = zt::Accelerator::open(c);
+            auto frame = test_frame(k.w, k.h, seed++);
+            zt::PlaneSet want;
+            cpu_planes(frame.view(), k.sigma, k.mask, want);
+            zt::Output o = acc->process(frame.view());
+            const long d = diff_planes(o.planes(), masked_in(want, k.mask));
+            bool fds = true;
+            if (k.mask & zt::kPlaneMag)
+                fds = fds && o.dmabuf_fd(zt::kPlaneMag) >= 0;
+            if (k.mask & zt::kPlaneBlur)
+                fds = fds && o.dmabuf_fd(zt::kPlaneBlur) >= 0;
+            // The copy-out form too.
+            zt::PlaneSet got;
+            got.resize(k.w, k.h);
+            o.release();
+            zt::PlanesOut dst = got.out();
+            if (!(k.mask & zt::kPlaneBlur))
+                dst.blur = {};
+            if (!(k.mask & zt::kPlaneMag))
+                dst.mag = {};
+            if (!(k.mask & zt::kPlaneTheta))
+                dst.theta = {};
+            acc->process(frame.view(), dst);
+            const long d2 = diff_planes(masked_in(got, k.mask), masked_in(want, k.mask));
+            check(d == 0 && d2 == 0 && fds, name,
+                  "differing pixels " + std::to_string(d) + "/" + std::to_string(d2) +
+                      (fds ? "" : ", missing dmabuf fds"));
+        } catch (const std::exception& e) {
+            check(false, name, e.what());
+        }
+    }
+}
+
+void check_pipelined(int in_flight) {
+    const std::string name = "pipelined_bitexact_inflight" + std::to_string(in_flight);
+    try {
+        zt::AccelConfig c = config(zt::BackendKind::V4l2, 640, 480);
+        c.in_flight = in_flight;
+        auto acc = zt::Accelerator::open(c);
+        const int kinds = 4, total = 40;
+        std::vector<zt::Image<uint8_t>> frames;
+        std::vector<zt::PlaneSet> want(kinds);
+        for (int i = 0; i < kinds; ++i) {
+            frames.push_back(test_frame(640, 480, 50 + static_cast<unsigned>(i)));
+            cpu_planes(frames.back().view(), c.sigma_centi, zt::kPlanesAll,
+                       want[static_cast<std::size_t>(i)]);
+        }
+        int sent = 0, got = 0, bad = 0, order = 0, max_queued = 0;
+        while (got < total) {
+            while (sent < total && acc->free_slots() > 0) {
+                acc->queue(frames[static_cast<std::size_t>(sent % kinds)].view(),
+                           static_cast<uint64_t>(sent));
+                ++sent;
+            }
+            max_queued = std::max(max_queued, acc->queued());
+            pollfd p{acc->poll_fd(), POLLIN, 0};
+            if (::poll(&p, 1, 5000) != 1)
+                throw zt::Timeout("poll_fd not readable within 5 s");
+            while (auto o = acc->dequeue(0)) {
+                order += o->cookie() != static_cast<uint64_t>(got);
+                bad +=
+                    diff_planes(o->planes(), want[static_cast<std::size_t>(got % kinds)].in()) != 0;
+                ++got;
+            }
+        }
+        const auto st = acc->stats();
+        check(bad == 0 && order == 0 && max_queued == in_flight, name,
+              std::to_string(total) + " frames, wrong " + std::to_string(bad) + ", out of order " +
+                  std::to_string(order) + ", max in flight " + std::to_string(max_queued) +
+                  ", copied inputs " + std::to_string(st.copied_inputs));
+    } catch (const std::exception& e) {
+        check(false, name, e.what());
+    }
+}
+
+void check_bad_args() {
+    try {
+        zt::AccelConfig c = config(zt::BackendKind::V4l2, 640, 480);
+        c.in_stride = 650;  // not a multiple of 8: the device corrects it
+        std::string m;
+        try {
+            zt::Accelerator::open(c);
+        } catch (const zt::InvalidArgument& e) {
+            m = e.what();
+        }
+        check(m.find("VIDIOC_S_FMT(OUTPUT)") != std::string::npos &&
+                  m.find("stride 650") != std::string::npos,
+              "bad_stride_rejected", m);
+        c.in_stride = 0;
+        auto acc = zt::Accelerator::open(c);
+        int fds[2];
+        if (::pipe(fds) == 0) {
+            ::close(fds[0]);
+            ::close(fds[1]);
+        }
+        m.clear();
+        try {
+            acc->queue(zt::DmabufFrame{fds[0], 0, 640, 640, 480}, 0);
+        } catch (const zt::DeviceError& e) {
+            m = e.what();
+        }
+        check(m.find("fstat") != std::string::npos &&
+                  m.find(std::strerror(EBADF)) != std::string::npos && acc->free_slots() == 2,
+              "closed_fd_rejected", m);
+        auto small = test_frame(320, 480, 3);
+        m.clear();
+        try {
+            acc->queue(small.view(), 0);
+        } catch (const zt::InvalidArgument& e) {
+            m = e.what();
+        }
+        check(m.find("320x480") != std::string::npos, "wrong_size_rejected", m);
+    } catch (const std::exception& e) {
+        check(false, "bad_args", e.what());
+    }
+}
+
+// A dmabuf from an allocator as input: bit-exact, and either in place or a
+// counted fallback with its reason.
+void run_allocator_input(zt::DmabufAllocator& alloc, const std::string& name,
+                         bool expect_fallback) {
+    auto buf = alloc.allocate(640, 480, 1);
+    auto frame = test_frame(640, 480, 77);
+    {
+        zt::DmabufMap map(buf.fd.get(), buf.size, zt::DmabufMap::kReadWrite);
+        zt::DmabufAccess w(map, zt::DmabufMap::kWrite);
+        for (int y = 0; y < 480; ++y)
+            std::memcpy(map.data() + y * buf.stride, frame.view().row(y), 640);
+    }
+    zt::AccelConfig c = config(zt::BackendKind::V4l2, 640, 480);
+    c.in_stride = buf.stride;
+    auto acc = zt::Accelerator::open(c);
+    zt::PlaneSet want;
+    cpu_planes(frame.view(), c.sigma_centi, zt::kPlanesAll, want);
+    long bad = 0;
+    for (int i = 0; i < 3; ++i) {
+        zt::Output o = acc->process(zt::DmabufFrame{buf.fd.get(), 0, buf.stride, 640, 480});
+        bad += diff_planes(o.planes(), want.in()) != 0;
+    }
+    const auto st = acc->stats();
+    const std::string detail = alloc.name() + ": stride " + std::to_string(buf.stride) +
+                               ", zero-copy " + std::to_string(st.zero_copy_inputs) +
+                               ", fallbacks " + std::to_string(st.import_fallbacks) +
+                               ", wrong frames " + std::to_string(bad) +
+                               (st.last_fallback.empty() ? "" : ", reason: " + st.last_fallback);
+    if (expect_fallback)
+        check(bad == 0 && st.import_fallbacks == 3 && st.zero_copy_inputs == 0 &&
+                  st.last_fallback.find("VIDIOC_QBUF(OUTPUT, DMABUF") != std::string::npos &&
+                  st.last_fallback.find("cannot import") != std::string::npos,
+              name, detail);
+    else
+        check(bad == 0 && st.import_fallbacks + st.zero_copy_inputs == 3, name, detail);
+}
+
+void check_vgem() {
+    try {
+        zt::DrmDumbAllocator vgem;  // the first DRM node with driver vgem
+        run_allocator_input(vgem, "vgem_dumb_buffer_falls_back_with_clear_error", true);
+    } catch (const std::exception& e) {
+        check(false, "vgem_dumb_buffer_falls_back_with_clear_error", e.what());
+    }
+}
+
+void check_dma_heaps() {
+    const auto heaps = zt::DmaHeapAllocator::available();
+    if (heaps.empty()) {
+        std::printf("info: no /dev/dma_heap heaps in this kernel: dma-heap allocator not run\n");
+        return;
+    }
+    for (const auto& h : heaps) {
+        try {
+            zt::DmaHeapAllocator a(h);
+            run_allocator_input(a, "dma_heap_" + h + "_input", false);
+        } catch (const std::exception& e) {
+            check(false, "dma_heap_" + h + "_input", e.what());
+        }
+    }
+}
+
+void check_vivid(uint32_t fourcc, const char* fname) {
+    const std::string name = std::string("vivid_") + fname + "_into_accelerator";
+    try {
+        zt::CaptureConfig cc;
+        cc.device = env("ZT_VIVID");
+        cc.fourcc = fourcc;
+        cc.buffers = 4;
+        cc.timeout_ms = 5000;
+        zt::CaptureSource cam(cc);
+        zt::AccelConfig c = config(zt::BackendKind::V4l2, cam.width(), cam.height());
+        c.in_stride = cam.zero_copy() ? cam.luma_stride() : 0;
+        c.in_flight = 2;
+        auto acc = zt::Accelerator::open(c);
+        cam.start();
+        const int total = 20;
+        int bad = 0;
+        std::vector<zt::CaptureFrame> held;
+        for (int i = 0; i < total; ++i) {
+            auto f = cam.dequeue(5000);
+            if (!f)
+                throw zt::Timeout(cam.description() + ": no frame in 5 s");
+            cam.queue_into(*acc, *f, static_cast<uint64_t>(i));
+            auto o = acc->dequeue(-1);
+            if (!o)
+                throw zt::Timeout("accelerator: no frame in 5 s");
+            zt::PlaneSet want;
+            cpu_planes(f->luma, c.sigma_centi, zt::kPlanesAll, want);
+            bad += diff_planes(o->planes(), want.in()) != 0;
+            o->release();
+            cam.requeue(*f);
+        }
+        cam.stop();
+        const auto st = acc->stats();
+        const std::string detail = cam.description() + ": " + std::to_string(total) +
+                                   " frames, wrong " + std::to_string(bad) + ", zero-copy " +
+                                   std::to_string(st.zero_copy_inputs) + ", fallbacks " +
+                                   std::to_string(st.import_fallbacks) + ", copied " +
+                                   std::to_string(st.copied_inputs) + ", luma conversions " +
+                                   std::to_string(cam.conversions()) +
+                                   (st.last_fallback.empty() ? "" : ", " + st.last_fallback);
+        if (cam.zero_copy())
+            check(bad == 0 && st.import_fallbacks == 0 &&
+                      st.zero_copy_inputs == static_cast<uint64_t>(total) && st.copied_inputs == 0,
+                  name, detail);
+        else
+            check(bad == 0 && st.copied_inputs == static_cast<uint64_t>(total) &&
+                      cam.conversions() == static_cast<uint64_t>(total),
+                  name, detail);
+    } catch (const std::exception& e) {
+        check(false, name, e.what());
+    }
+}
+
+bool write_sysfs(const std::string& path, const std::string& value) {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+    if (fd < 0)
+        return false;
+    const bool ok = ::write(fd, value.data(), value.size()) == static_cast<ssize_t>(value.size());
+    ::close(fd);
+    return ok;
+}
+
+// Unbind the platform device (the core disappears) under a running pipeline:
+// the library reports errors, the program does not crash; rebind works again.
+void check_unbind() {
+    const std::string pdev = env("ZT_PDEV");
+    const std::string drv = "/sys/bus/platform/drivers/zynqtag/";
+    if (pdev.empty()) {
+        check(false, "unbind_under_pipeline", "ZT_PDEV not set");
+        return;
+    }
+    std::string first_error;
+    int frames = 0, errors = 0;
+    try {
+        zt::AccelConfig c = config(zt::BackendKind::V4l2, 640, 480);
+        c.timeout_ms = 2000;
+        auto acc = zt::Accelerator::open(c);
+        auto frame = test_frame(640, 480, 5);
+        bool unbound = false;
+        for (int i = 0; i < 200 && errors < 5; ++i) {
+            try {
+                while (acc->free_slots() > 0)
+                    acc->queue(frame.view(), static_cast<uint64_t>(i));
+                if (auto o = acc->dequeue(-1))
+                    ++frames;
+            } catch (const zt::Error& e) {
+                if (first_error.empty())
+                    first_error = e.what();
+                ++errors;
+            }
+            if (i == 10) {
+                unbound = write_sysfs(drv + "unbind", pdev);
+                if (!unbound)
+                    break;
+            }
+        }
+        check(unbound && errors > 0 && !first_error.empty(), "unbind_under_pipeline_reports_errors",
+              std::to_string(frames) + " frames, then " + std::to_string(errors) +
+                  " errors; first: " + first_error);
+        // acc is destroyed here, on a device that is gone.
+    } catch (const std::exception& e) {
+        check(false, "unbind_under_pipeline_reports_errors", e.what());
+    }
+    check(true, "accelerator_destroyed_after_unbind_without_crash");
+    if (!write_sysfs(drv + "bind", pdev)) {
+        check(false, "rebind", "cannot write " + drv + "bind");
+        return;
+    }
+    // The node may come back under another number: rediscover.
+    for (int i = 0; i < 50; ++i) {
+        zt::AccelConfig c = config(zt::BackendKind::Auto, 640, 480);
+        c.device.clear();
+        try {
+            auto acc = zt::Accelerator::open(c);
+            if (acc->kind() == zt::BackendKind::V4l2) {
+                auto frame = test_frame(640, 480, 6);
+                zt::PlaneSet want;
+                cpu_planes(frame.view(), c.sigma_centi, zt::kPlanesAll, want);
+                zt::Output o = acc->process(frame.view());
+                check(diff_planes(o.planes(), want.in()) == 0, "rebind_then_bitexact",
+                      acc->description());
+                return;
+            }
+        } catch (const std::exception& e) {
+            std::printf("info: after rebind: %s\n", e.what());
+        }
+        ::usleep(100000);
+    }
+    check(false, "rebind_then_bitexact", "no zynqtag device 5 s after bind");
+}
+
+// ------------------------------------------------------------------ modes
+
+int mode_stream() {
+    // Frames until the device goes away. 3: an error was reported (expected
+    // when the module is removed), 1: a wrong frame, 0 never (bounded loop).
+    zt::AccelConfig c = config(zt::BackendKind::Auto, 320, 240);
+    c.device.clear();
+    c.timeout_ms = 2000;
+    auto acc = zt::Accelerator::open(c);
+    std::printf("stream: %s\n", acc->description().c_str());
+    auto frame = test_frame(320, 240, 9);
+    zt::PlaneSet want;
+    cpu_planes(frame.view(), c.sigma_centi, zt::kPlanesAll, want);
+    std::fflush(stdout);
+    long frames = 0;
+    try {
+        for (long i = 0; i < 100000000; ++i) {
+            while (acc->free_slots() > 0)
+                acc->queue(frame.view(), static_cast<uint64_t>(i));
+            if (auto o = acc->dequeue(-1)) {
+                if (diff_planes(o->planes(), want.in()) != 0) {
+                    std::printf("stream: frame %ld differs from the CPU\n", frames);
+                    return 1;
+                }
+                if (++frames == 1) {
+                    // Ready marker for the script (it removes the module now).
+                    const int fd = ::open("/tmp/zt-stream.ready", O_CREAT | O_WRONLY, 0644);
+                    if (fd >= 0)
+                        ::close(fd);
+                }
+            }
+        }
+    } catch (const zt::Error& e) {
+        std::printf("stream: %ld good frames, then error: %s\n", frames, e.what());
+        return 3;
+    }
+    return 0;
+}
+
+using Clock = std::chrono::steady_clock;
+
+void bench_backend(zt::BackendKind kind, int frames) {
+    zt::AccelConfig c = config(kind, 640, 480);
+    auto acc = zt::Accelerator::open(c);
+    auto frame = test_frame(640, 480, 1);
+    acc->process(frame.view()).release();  // warm-up
+    std::vector<double> lat;
+    const auto t0 = Clock::now();
+    for (int i = 0; i < frames; ++i) {
+        const auto a = Clock::now();
+        acc->process(frame.view()).release();
+        lat.push_back(std::chrono::duration<double, std::milli>(Clock::now() - a).count());
+    }
+    const double sync_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    std::sort(lat.begin(), lat.end());
+    const double sync_med = lat[lat.size() / 2];
+    // Pipelined: keep in_flight frames queued.
+    int sent = 0, got = 0;
+    std::vector<Clock::time_point> qt(static_cast<std::size_t>(frames));
+    std::vector<double> plat;
+    const auto t1 = Clock::now();
+    while (got < frames) {
+        while (sent < frames && acc->free_slots() > 0) {
+            qt[static_cast<std::size_t>(sent)] = Clock::now();
+            acc->queue(frame.view(), static_cast<uint64_t>(sent++));
+        }
+        if (auto o = acc->dequeue(-1)) {
+            plat.push_back(std::chrono::duration<double, std::milli>(
+                               Clock::now() - qt[static_cast<std::size_t>(o->cookie())])
+                               .count());
+            ++got;
+        }
+    }
+    const double pipe_s = std::chrono::duration<double>(Clock::now() - t1).count();
+    std::sort(plat.begin(), plat.end());
+    std::printf(
+        "bench %-5s 640x480 sync: %7.2f fps, median latency %7.2f ms | pipelined(%d): "
+        "%7.2f fps, median latency %7.2f ms | pipelined/sync %.2f\n",
+        zt::to_string(acc->kind()), frames / sync_s, sync_med, c.in_flight, frames / pipe_s,
+        plat[plat.size() / 2], sync_s / pipe_s);
+}
+
+int mode_bench() {
+    for (auto k : {zt::BackendKind::V4l2, zt::BackendKind::Cpu}) {
+        try {
+            bench_backend(k, 30);
+        } catch (const std::exception& e) {
+            std::printf("bench %s: %s\n", zt::to_string(k), e.what());
+        }
+    }
+    return 0;
+}
+
+int mode_all() {
+    std::printf("zt-vm-accel: kernel %s, device %s, vivid %s, platform device %s\n",
+                env("ZT_KERNEL").c_str(), env("ZT_VIDEO").c_str(), env("ZT_VIVID").c_str(),
+                env("ZT_PDEV").c_str());
+    check_discovery();
+    check_sync();
+    check_pipelined(1);
+    check_pipelined(2);
+    check_pipelined(4);
+    check_bad_args();
+    check_vivid(V4L2_PIX_FMT_GREY, "GREY");
+    check_vivid(V4L2_PIX_FMT_NV12, "NV12");
+    check_vivid(V4L2_PIX_FMT_YUYV, "YUYV");
+    check_vgem();
+    check_dma_heaps();
+    check_unbind();
+    std::printf("zt-vm-accel: %d checks, %d failed\n", g_checks, g_failures);
+    return g_failures ? 1 : 0;
+}
+
+int mode_sync() {
+    check_sync();
+    return g_failures ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const std::string mode = argc > 1 ? argv[1] : "all";
+    try {
+        if (mode == "all")
+            return mode_all();
+        if (mode == "stream")
+            return mode_stream();
+        if (mode == "sync")
+            return mode_sync();
+        if (mode == "bench")
+            return mode_bench();
+    } catch (const std::exception& e) {
+        std::printf("zt-vm-accel %s: %s\n", mode.c_str(), e.what());
+        return 1;
+    }
+    std::fprintf(stderr, "usage: zt-vm-accel [all|stream|sync|bench]\n");
+    return 2;
+}
