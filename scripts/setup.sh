@@ -17,7 +17,7 @@ PACKAGES=(
   # kernel module: cross build, checkpatch (from linux-source), sparse, VM bench
   bc bison flex libssl-dev libelf-dev kmod cpio xz-utils
   sparse linux-source qemu-system-arm
-  linux-kbuild-6.1
+  # (the amd64 linux-kbuild matching each armhf kernel is added below)
   # device tree: dtc and dt-schema (dt-doc-validate, dt-validate)
   device-tree-compiler dt-schema python3-yaml
 )
@@ -33,8 +33,6 @@ if ! dpkg --print-foreign-architectures | grep -qx armhf; then
   NEED_UPDATE=1
 fi
 
-# linux-kbuild for the newest 6.12 kernel, if this Debian release has one
-# (resolved at run time: its version changes with point releases).
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -46,10 +44,18 @@ if [ ${#missing[@]} -gt 0 ] || [ -n "${NEED_UPDATE:-}" ] || [ ! -d /var/lib/apt/
   apt-get update -q
 fi
 
-kb612=$(apt-cache search --names-only '^linux-kbuild-6\.12' 2>/dev/null | awk '{print $1}' | sort -V | tail -n1)
-if [ -n "$kb612" ] && ! dpkg-query -W -f='${Status}' "$kb612" 2>/dev/null | grep -q "install ok installed"; then
-  missing+=("$kb612")
-fi
+# Kernel module / VM bench: the amd64 linux-kbuild of exactly the version of
+# each armhf kernel the bench uses (resolved at run time by tests/vm/resolve.sh,
+# the one place that knows; several linux-kbuild-6.12.*+deb12 exist).
+for series in 6.1 6.12; do
+  res=$("$(dirname "$0")/../tests/vm/resolve.sh" "$series") ||
+    { echo "setup: cannot resolve the kernel packages for $series" >&2; exit 1; }
+  kb=$(sed -n 's/^ZT_KBUILD=//p' <<<"$res")
+  kbver=$(sed -n 's/^ZT_PKGVER=//p' <<<"$res")
+  if [ "$(dpkg-query -W -f='${Version}' "$kb" 2>/dev/null || true)" != "$kbver" ]; then
+    missing+=("$kb=$kbver")
+  fi
+done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all required Debian packages are installed"
