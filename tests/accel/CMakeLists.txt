@@ -20,3 +20,10 @@ add_test(NAME accel.c_api COMMAND zt_test_accel_c_api)
 add_executable(zt_test_accel_no_alloc test_no_alloc.cpp)
 target_link_libraries(zt_test_accel_no_alloc PRIVATE zynqtag zt_warnings)
 add_test(NAME accel.no_heap_allocation_steady_state COMMAND zt_test_accel_no_alloc)
+
+# The benchmark runs (CPU here; the V4L2 rows appear where the device is).
+if(TARGET zynqtag-bench)
+  add_test(NAME accel.bench_runs COMMAND zynqtag-bench accel --rounds 3 --json)
+  set_tests_properties(accel.bench_runs PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"name\": \"cpu sync\".*\"name\": \"cpu pipelined\"")
+endif()
