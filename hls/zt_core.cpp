@@ -104,24 +104,26 @@ void write_plane(hls::stream<zt_beat_t>& in, zt_beat_t* dst, uint16_t height, ui
             base += stride_beats;
         }
     } else {
-        const uint32_t total = uint32_t{height} * beats;
-    DRAIN_BEATS:
-        for (uint32_t i = 0; i < total; ++i) {
+    DRAIN_LINES:
+        for (uint16_t y = 0; y < height; ++y) {
+#pragma HLS LOOP_TRIPCOUNT min = 16 max = 2048 avg = 480
+        DRAIN_BEATS:
+            for (uint32_t b = 0; b < beats; ++b) {
 #pragma HLS PIPELINE II = 1
-#pragma HLS LOOP_TRIPCOUNT min = 32 max = 1048576 avg = 76800
-            in.read();
+#pragma HLS LOOP_TRIPCOUNT min = 2 max = 512 avg = 160
+                in.read();
+            }
         }
     }
 }
 
 // Beats to pixels: 8 per beat, the tail of a line's last beat dropped.
-void unpack_pixels(hls::stream<zt_beat_t>& in, uint16_t width, uint16_t height,
+void unpack_pixels(hls::stream<zt_beat_t>& in, uint16_t width, uint32_t pixels,
                    hls::stream<uint8_t>& out) {
-    const uint32_t total = uint32_t{width} * height;
     uint64_t beat = 0;
     uint16_t x = 0;
 UNPACK:
-    for (uint32_t i = 0; i < total; ++i) {
+    for (uint32_t i = 0; i < pixels; ++i) {
 #pragma HLS PIPELINE II = 1
 #pragma HLS LOOP_TRIPCOUNT min = 256 max = 4194304 avg = 307200
         const unsigned lane = x & 7u;
@@ -154,14 +156,13 @@ void pack_lanes(T value, uint16_t x, uint16_t width, T (&lanes)[kLanes],
 }
 
 // Blurred plane: B (Q8.4) rounded to 8 bits, 8 pixels per beat.
-void pack_blur(hls::stream<zt_blur_t>& in, uint16_t width, uint16_t height,
+void pack_blur(hls::stream<zt_blur_t>& in, uint16_t width, uint32_t pixels,
                hls::stream<zt_beat_t>& out) {
-    const uint32_t total = uint32_t{width} * height;
     uint8_t lanes[8];
 #pragma HLS ARRAY_PARTITION variable = lanes complete
     uint16_t x = 0;
 PACK_BLUR:
-    for (uint32_t i = 0; i < total; ++i) {
+    for (uint32_t i = 0; i < pixels; ++i) {
 #pragma HLS PIPELINE II = 1
 #pragma HLS LOOP_TRIPCOUNT min = 256 max = 4194304 avg = 307200
         const uint8_t v = zt_blur_to_u8(in.read().to_uint());
@@ -171,14 +172,13 @@ PACK_BLUR:
 }
 
 // Magnitude and theta planes: 16-bit values, 4 per beat.
-void pack_u16(hls::stream<uint16_t>& in, uint16_t width, uint16_t height,
+void pack_u16(hls::stream<uint16_t>& in, uint16_t width, uint32_t pixels,
               hls::stream<zt_beat_t>& out) {
-    const uint32_t total = uint32_t{width} * height;
     uint16_t lanes[4];
 #pragma HLS ARRAY_PARTITION variable = lanes complete
     uint16_t x = 0;
 PACK_U16:
-    for (uint32_t i = 0; i < total; ++i) {
+    for (uint32_t i = 0; i < pixels; ++i) {
 #pragma HLS PIPELINE II = 1
 #pragma HLS LOOP_TRIPCOUNT min = 256 max = 4194304 avg = 307200
         pack_lanes<4, 16>(in.read(), x, width, lanes, out);
@@ -195,15 +195,15 @@ PACK_U16:
 // clock at the same column (the lines shift up per column, so no row-index
 // multiplexers are needed). Above the top, the lines are filled with line 0;
 // below the bottom, the newest line (line height-1) is fed in again.
-void blur_vertical(hls::stream<uint8_t>& in, uint16_t width, uint16_t height, uint32_t coef01,
-                   uint32_t coef23, hls::stream<zt_vsum_t>& out) {
+void blur_vertical(hls::stream<uint8_t>& in, uint16_t width, uint16_t height, uint32_t pixels,
+                   uint32_t coef01, uint32_t coef23, hls::stream<zt_vsum_t>& out) {
     uint8_t lines[ZT_BLUR_TAPS - 1][ZT_HLS_MAX_WIDTH];
 #pragma HLS ARRAY_PARTITION variable = lines complete dim = 1
 #pragma HLS BIND_STORAGE variable = lines type = ram_s2p impl = bram
 #pragma HLS DEPENDENCE variable = lines type = inter dependent = false
     const zt_blur_coefs k = unpack_coefs(coef01, coef23);
-    const uint32_t total = (uint32_t{height} + kLag) * width;
-    uint16_t r = 0, x = 0;  // r: incoming line, output line r - 3
+    const uint32_t total = pixels + kLag * width;  // (height + 3) x width
+    uint16_t r = 0, x = 0;                         // r: incoming line, output line r - 3
 VBLUR:
     for (uint32_t i = 0; i < total; ++i) {
 #pragma HLS PIPELINE II = 1
@@ -236,14 +236,14 @@ VBLUR:
 // Horizontal 7-tap pass on the Q8.10 sums, then rounding to B (Q8.4). A 7-wide
 // shift register; at the start of a line it is filled with the first sum, past
 // the end the last sum is shifted in again.
-void blur_horizontal(hls::stream<zt_vsum_t>& in, uint16_t width, uint16_t height, uint32_t coef01,
-                     uint32_t coef23, hls::stream<zt_blur_t>& out) {
+void blur_horizontal(hls::stream<zt_vsum_t>& in, uint16_t width, uint16_t height, uint32_t pixels,
+                     uint32_t coef01, uint32_t coef23, hls::stream<zt_blur_t>& out) {
     uint32_t window[ZT_BLUR_TAPS] = {};
 #pragma HLS ARRAY_PARTITION variable = window complete
     const zt_blur_coefs k = unpack_coefs(coef01, coef23);
     const uint32_t line = uint32_t{width} + kLag;
-    const uint32_t total = uint32_t{height} * line;
-    uint16_t c = 0;  // incoming column, output column c - 3
+    const uint32_t total = pixels + kLag * height;  // height x (width + 3)
+    uint16_t c = 0;                                 // incoming column, output column c - 3
 HBLUR:
     for (uint32_t i = 0; i < total; ++i) {
 #pragma HLS PIPELINE II = 1
@@ -266,7 +266,7 @@ HBLUR:
 // the output line y = r - 1. Top: the first line fills all three rows; bottom:
 // line height-1 is fed in again; left: the first column fills the window; right:
 // the last column is repeated.
-void gradient_window(hls::stream<zt_blur_t>& in, uint16_t width, uint16_t height,
+void gradient_window(hls::stream<zt_blur_t>& in, uint16_t width, uint16_t height, uint32_t pixels,
                      hls::stream<zt_blur_t>& blurred, hls::stream<zt_grad_t>& grad) {
     uint16_t lines[2][ZT_HLS_MAX_WIDTH];
 #pragma HLS ARRAY_PARTITION variable = lines complete dim = 1
@@ -275,7 +275,7 @@ void gradient_window(hls::stream<zt_blur_t>& in, uint16_t width, uint16_t height
     uint16_t win[3][3] = {};  // [row above/centre/below][column left/centre/right]
 #pragma HLS ARRAY_PARTITION variable = win complete dim = 0
     const uint32_t line = uint32_t{width} + 1;
-    const uint32_t total = (uint32_t{height} + 1) * line;
+    const uint32_t total = pixels + width + height + 1;  // (height + 1) x (width + 1)
     uint16_t r = 0, c = 0;
 GRAD:
     for (uint32_t i = 0; i < total; ++i) {
@@ -321,11 +321,10 @@ GRAD:
 // Magnitude and theta from one CORDIC (zt_polar: 12 vectoring iterations,
 // shifts and adds, then one constant gain multiply), unrolled in the pipeline;
 // no division.
-void polar_stage(hls::stream<zt_grad_t>& in, uint16_t width, uint16_t height,
-                 hls::stream<uint16_t>& mag_out, hls::stream<uint16_t>& theta_out) {
-    const uint32_t total = uint32_t{width} * height;
+void polar_stage(hls::stream<zt_grad_t>& in, uint32_t pixels, hls::stream<uint16_t>& mag_out,
+                 hls::stream<uint16_t>& theta_out) {
 POLAR:
-    for (uint32_t i = 0; i < total; ++i) {
+    for (uint32_t i = 0; i < pixels; ++i) {
 #pragma HLS PIPELINE II = 1
 #pragma HLS LOOP_TRIPCOUNT min = 256 max = 4194304 avg = 307200
         const zt_grad_t g = in.read();
@@ -347,14 +346,14 @@ void expect_drained(const hls::stream<T>& s, const char* name) {
 }
 #endif
 
-void zt_core_dataflow(uint16_t width, uint16_t height, uint32_t src_stride, uint32_t blur_stride,
-                      uint32_t mag_stride, uint32_t theta_stride, uint32_t coef01, uint32_t coef23,
-                      bool blur_on, bool mag_on, bool theta_on, uint32_t beats_u8,
-                      uint32_t beats_u16, const zt_beat_t* src, zt_beat_t* blur, zt_beat_t* mag,
-                      zt_beat_t* theta) {
+void zt_core_dataflow(uint16_t width, uint16_t height, uint32_t pixels, uint32_t src_stride,
+                      uint32_t blur_stride, uint32_t mag_stride, uint32_t theta_stride,
+                      uint32_t coef01, uint32_t coef23, bool blur_on, bool mag_on, bool theta_on,
+                      uint32_t beats_u8, uint32_t beats_u16, const zt_beat_t* src, zt_beat_t* blur,
+                      zt_beat_t* mag, zt_beat_t* theta) {
 #pragma HLS DATAFLOW
     hls::stream<zt_beat_t> src_beats("src_beats");
-    hls::stream<uint8_t> pixels("pixels");
+    hls::stream<uint8_t> gray("gray");
     hls::stream<zt_vsum_t> vsums("vsums");
     hls::stream<zt_blur_t> blurred("blurred");
     hls::stream<zt_blur_t> centre("centre");
@@ -365,7 +364,7 @@ void zt_core_dataflow(uint16_t width, uint16_t height, uint32_t src_stride, uint
     hls::stream<zt_beat_t> mag_beats("mag_beats");
     hls::stream<zt_beat_t> theta_beats("theta_beats");
 #pragma HLS STREAM variable = src_beats depth = 32
-#pragma HLS STREAM variable = pixels depth = 16
+#pragma HLS STREAM variable = gray depth = 16
 #pragma HLS STREAM variable = vsums depth = 16
 #pragma HLS STREAM variable = blurred depth = 16
 #pragma HLS STREAM variable = centre depth = 16
@@ -377,21 +376,21 @@ void zt_core_dataflow(uint16_t width, uint16_t height, uint32_t src_stride, uint
 #pragma HLS STREAM variable = theta_beats depth = 32
 
     read_frame(src, width, height, src_stride, src_beats);
-    unpack_pixels(src_beats, width, height, pixels);
-    blur_vertical(pixels, width, height, coef01, coef23, vsums);
-    blur_horizontal(vsums, width, height, coef01, coef23, blurred);
-    gradient_window(blurred, width, height, centre, grad);
-    pack_blur(centre, width, height, blur_beats);
-    polar_stage(grad, width, height, mag_values, theta_values);
-    pack_u16(mag_values, width, height, mag_beats);
-    pack_u16(theta_values, width, height, theta_beats);
+    unpack_pixels(src_beats, width, pixels, gray);
+    blur_vertical(gray, width, height, pixels, coef01, coef23, vsums);
+    blur_horizontal(vsums, width, height, pixels, coef01, coef23, blurred);
+    gradient_window(blurred, width, height, pixels, centre, grad);
+    pack_blur(centre, width, pixels, blur_beats);
+    polar_stage(grad, pixels, mag_values, theta_values);
+    pack_u16(mag_values, width, pixels, mag_beats);
+    pack_u16(theta_values, width, pixels, theta_beats);
     write_plane(blur_beats, blur, height, beats_u8, blur_stride, blur_on);
     write_plane(mag_beats, mag, height, beats_u16, mag_stride, mag_on);
     write_plane(theta_beats, theta, height, beats_u16, theta_stride, theta_on);
 
 #ifndef __SYNTHESIS__
     expect_drained(src_beats, "src_beats");
-    expect_drained(pixels, "pixels");
+    expect_drained(gray, "gray");
     expect_drained(vsums, "vsums");
     expect_drained(blurred, "blurred");
     expect_drained(centre, "centre");
@@ -447,8 +446,11 @@ void zt_core(uint32_t width, uint32_t height, uint32_t src_stride, uint32_t blur
     if (!zt_core_args_valid(width, height, src_stride, blur_stride, mag_stride, theta_stride,
                             coef01, coef23, planes))
         return;
-    zt_core_dataflow(static_cast<uint16_t>(width), static_cast<uint16_t>(height), src_stride,
-                     blur_stride, mag_stride, theta_stride, coef01, coef23,
+    // The one multiplication of the run-time sizes; every loop bound derives from
+    // it by additions.
+    const uint32_t pixels = width * height;
+    zt_core_dataflow(static_cast<uint16_t>(width), static_cast<uint16_t>(height), pixels,
+                     src_stride, blur_stride, mag_stride, theta_stride, coef01, coef23,
                      (planes & ZT_REG_PLANES_BLUR) != 0, (planes & ZT_REG_PLANES_MAG) != 0,
                      (planes & ZT_REG_PLANES_THETA) != 0, zt_core_line_bytes(width, 1) / 8,
                      zt_core_line_bytes(width, 2) / 8, src, blur, mag, theta);
