@@ -6,6 +6,14 @@
 #   zt_core interrupt --> PS7 IRQ_F2P[0]   (IRQ ID 61 = GIC SPI 29)
 #   PS7 FCLK_CLK0 clocks the core, both SmartConnects and both PS ports;
 #   FCLK_RESET0_N through a proc_sys_reset gives ap_rst_n.
+#   EMIO GPIO[0] (Linux GPIO 54: reset-gpios = <&gpio0 54 GPIO_ACTIVE_LOW>) is
+#   the driver's reset line: driven low as an output it holds the core and both
+#   SmartConnects in reset (proc_sys_reset aux_reset_in, active low). The line
+#   is GPIO_O OR GPIO_T, so a pin nobody drives (an input, T = 1) never resets
+#   anything. The core and its interconnects reset together, as AXI requires;
+#   only the PS side of HP0 is not reset, so a transaction outstanding there at
+#   that moment is lost: the driver's watchdog resets a core that has hung, not
+#   one still moving data.
 #
 # The bitstream is loaded by the Linux FPGA manager after boot, when the board's
 # own boot image has set up the PS (DDR, MIO, clocks). The PS7 settings here only
@@ -33,6 +41,8 @@ proc zt_create_bd {fclk_mhz {ps7_preset ""}} {
         CONFIG.PCW_EN_CLK0_PORT {1} \
         CONFIG.PCW_EN_RST0_PORT {1} \
         CONFIG.PCW_FPGA0_PERIPHERAL_FREQMHZ $fclk_mhz \
+        CONFIG.PCW_GPIO_EMIO_GPIO_ENABLE {1} \
+        CONFIG.PCW_GPIO_EMIO_GPIO_IO {1} \
     ] $ps7
     apply_bd_automation -rule xilinx.com:bd_rule:processing_system7 \
         -config {make_external "FIXED_IO, DDR" apply_board_preset "0" Master "Disable" Slave "Disable"} \
@@ -40,6 +50,8 @@ proc zt_create_bd {fclk_mhz {ps7_preset ""}} {
 
     set core [create_bd_cell -type ip -vlnv zynqtag:hls:zt_core:1.0 zt_core_0]
     set rst [create_bd_cell -type ip -vlnv xilinx.com:ip:proc_sys_reset:5.0 rst_fclk0]
+    set rst_or [create_bd_cell -type ip -vlnv xilinx.com:ip:util_vector_logic:2.0 rst_gpio_or]
+    set_property -dict [list CONFIG.C_OPERATION {or} CONFIG.C_SIZE {1}] $rst_or
     set sc_ctrl [create_bd_cell -type ip -vlnv xilinx.com:ip:smartconnect:1.0 sc_ctrl]
     set_property -dict [list CONFIG.NUM_SI {1} CONFIG.NUM_MI {1}] $sc_ctrl
     set sc_hp [create_bd_cell -type ip -vlnv xilinx.com:ip:smartconnect:1.0 sc_hp]
@@ -64,6 +76,10 @@ proc zt_create_bd {fclk_mhz {ps7_preset ""}} {
         [get_bd_pins zt_core_0/ap_clk] [get_bd_pins sc_ctrl/aclk] [get_bd_pins sc_hp/aclk] \
         [get_bd_pins rst_fclk0/slowest_sync_clk]
     connect_bd_net [get_bd_pins ps7/FCLK_RESET0_N] [get_bd_pins rst_fclk0/ext_reset_in]
+    # Driver reset: EMIO GPIO[0] low as an output (GPIO_O = 0, GPIO_T = 0).
+    connect_bd_net [get_bd_pins ps7/GPIO_O] [get_bd_pins rst_gpio_or/Op1] [get_bd_pins ps7/GPIO_I]
+    connect_bd_net [get_bd_pins ps7/GPIO_T] [get_bd_pins rst_gpio_or/Op2]
+    connect_bd_net [get_bd_pins rst_gpio_or/Res] [get_bd_pins rst_fclk0/aux_reset_in]
     connect_bd_net [get_bd_pins rst_fclk0/peripheral_aresetn] [get_bd_pins zt_core_0/ap_rst_n]
     connect_bd_net [get_bd_pins rst_fclk0/interconnect_aresetn] \
         [get_bd_pins sc_ctrl/aresetn] [get_bd_pins sc_hp/aresetn]

@@ -168,7 +168,8 @@ foreach {board part name mhz} {snickerdoodle xc7z010clg400-1 zynqtag-snickerdood
     }
     set want [list CONFIG.PCW_USE_M_AXI_GP0 1 CONFIG.PCW_USE_S_AXI_HP0 1 \
         CONFIG.PCW_S_AXI_HP0_DATA_WIDTH 64 CONFIG.PCW_USE_FABRIC_INTERRUPT 1 \
-        CONFIG.PCW_IRQ_F2P_INTR 1 CONFIG.PCW_EN_CLK0_PORT 1 CONFIG.PCW_FPGA0_PERIPHERAL_FREQMHZ $mhz]
+        CONFIG.PCW_IRQ_F2P_INTR 1 CONFIG.PCW_EN_CLK0_PORT 1 CONFIG.PCW_FPGA0_PERIPHERAL_FREQMHZ $mhz \
+        CONFIG.PCW_GPIO_EMIO_GPIO_ENABLE 1 CONFIG.PCW_GPIO_EMIO_GPIO_IO 1]
     foreach {k v} $want {
         set got [expr {[dict exists $ps7 $k] ? [dict get $ps7 $k] : "(unset)"}]
         check {$got eq $v} "$board: ps7 $k = $v (got $got)"
@@ -203,6 +204,12 @@ foreach {board part name mhz} {snickerdoodle xc7z010clg400-1 zynqtag-snickerdood
     }
     check {[connected $nets rst_fclk0/peripheral_aresetn zt_core_0/ap_rst_n]} \
         "$board: ap_rst_n from the FCLK0 reset"
+    check {[connected $nets ps7/GPIO_O rst_gpio_or/Op1] && [connected $nets ps7/GPIO_T rst_gpio_or/Op2] \
+           && [connected $nets rst_gpio_or/Res rst_fclk0/aux_reset_in]} \
+        "$board: EMIO GPIO\[0\] (O or T) is the driver's reset, into aux_reset_in"
+    check {[connected $nets rst_fclk0/interconnect_aresetn sc_hp/aresetn] && \
+           [connected $nets rst_fclk0/interconnect_aresetn sc_ctrl/aresetn]} \
+        "$board: the interconnects reset with the core"
 
     # Addresses
     set ctrl_ok 0
