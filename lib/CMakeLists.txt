@@ -1,7 +1,7 @@
 # libzynqtag: one library assembled from one folder per responsibility under src/.
 # Each part adds its sources and dependencies with target_sources /
 # target_link_libraries on `zynqtag` in its own src/<part>/CMakeLists.txt.
-add_library(zynqtag)
+add_library(zynqtag SHARED)
 target_include_directories(zynqtag PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
