@@ -35,8 +35,16 @@ static_assert(255u * ZT_COEF_ONE < (1u << 18), "vertical sum fits 18 bits");
 static_assert(ZT_BLUR_MAX < (1u << 12), "blurred value fits 12 bits");
 
 #ifndef __SYNTHESIS__
+#include <cstring>
 #include <stdexcept>
 #include <string>
+// Host only: in hardware a line buffer holds whatever the last frame left in
+// its BRAM. C simulation fills it with a pattern instead of leaving it
+// indeterminate, so a read before the first write of a frame would change the
+// output, and the testbench would see it.
+#define ZT_SIM_SCRAMBLE(array) std::memset(array, 0xa5, sizeof(array))
+#else
+#define ZT_SIM_SCRAMBLE(array)
 #endif
 
 namespace {
@@ -201,6 +209,7 @@ void blur_vertical(hls::stream<uint8_t>& in, uint16_t width, uint16_t height, ui
 #pragma HLS ARRAY_PARTITION variable = lines complete dim = 1
 #pragma HLS BIND_STORAGE variable = lines type = ram_s2p impl = bram
 #pragma HLS DEPENDENCE variable = lines type = inter dependent = false
+    ZT_SIM_SCRAMBLE(lines);
     const zt_blur_coefs k = unpack_coefs(coef01, coef23);
     const uint32_t total = pixels + kLag * width;  // (height + 3) x width
     uint16_t r = 0, x = 0;                         // r: incoming line, output line r - 3
@@ -208,13 +217,20 @@ VBLUR:
     for (uint32_t i = 0; i < total; ++i) {
 #pragma HLS PIPELINE II = 1
 #pragma HLS LOOP_TRIPCOUNT min = 304 max = 4200448 avg = 309120
-        const uint8_t newest = r < height ? in.read() : lines[ZT_BLUR_TAPS - 2][x];
+        uint8_t stored[ZT_BLUR_TAPS - 1];  // one read per line buffer per clock
+#pragma HLS ARRAY_PARTITION variable = stored complete
+    VBLUR_READ:
+        for (unsigned t = 0; t < ZT_BLUR_TAPS - 1; ++t) {
+#pragma HLS UNROLL
+            stored[t] = lines[t][x];
+        }
+        const uint8_t newest = r < height ? in.read() : stored[ZT_BLUR_TAPS - 2];
         uint32_t taps[ZT_BLUR_TAPS];
 #pragma HLS ARRAY_PARTITION variable = taps complete
     VBLUR_TAPS:
         for (unsigned t = 0; t < ZT_BLUR_TAPS - 1; ++t) {
 #pragma HLS UNROLL
-            taps[t] = r == 0 ? newest : lines[t][x];
+            taps[t] = r == 0 ? newest : stored[t];
         }
         taps[ZT_BLUR_TAPS - 1] = newest;
     VBLUR_SHIFT:
@@ -274,6 +290,7 @@ void gradient_window(hls::stream<zt_blur_t>& in, uint16_t width, uint16_t height
 #pragma HLS DEPENDENCE variable = lines type = inter dependent = false
     uint16_t win[3][3] = {};  // [row above/centre/below][column left/centre/right]
 #pragma HLS ARRAY_PARTITION variable = win complete dim = 0
+    ZT_SIM_SCRAMBLE(lines);
     const uint32_t line = uint32_t{width} + 1;
     const uint32_t total = pixels + width + height + 1;  // (height + 1) x (width + 1)
     uint16_t r = 0, c = 0;
@@ -284,9 +301,10 @@ GRAD:
         uint16_t col[3];
 #pragma HLS ARRAY_PARTITION variable = col complete
         if (c < width) {
-            const uint16_t below = r < height ? static_cast<uint16_t>(in.read()) : lines[1][c];
-            col[0] = r == 0 ? below : lines[0][c];
-            col[1] = r == 0 ? below : lines[1][c];
+            const uint16_t above = lines[0][c], centre = lines[1][c];  // one read each
+            const uint16_t below = r < height ? static_cast<uint16_t>(in.read()) : centre;
+            col[0] = r == 0 ? below : above;
+            col[1] = r == 0 ? below : centre;
             col[2] = below;
             lines[0][c] = col[1];
             lines[1][c] = col[2];
