@@ -24,9 +24,10 @@ target_link_libraries(zt_hls_core PUBLIC zt_shared PRIVATE zt_warnings zt_hls_pr
 target_compile_options(zt_hls_core PRIVATE -O2)
 
 add_executable(zt_hls_csim zt_core_tb.cpp)
-target_link_libraries(zt_hls_csim PRIVATE zt_hls_core zynqtag apriltag::apriltag zt_warnings
-                      zt_hls_pragmas)
+target_link_libraries(zt_hls_csim PRIVATE zt_hls_core zynqtag zt_render apriltag::apriltag
+                      zt_warnings zt_hls_pragmas)
 target_compile_options(zt_hls_csim PRIVATE -O2)
+target_compile_definitions(zt_hls_csim PRIVATE ZT_TB_RENDER=1)
 
 # Two entries so ctest -j2 runs the two 2048x2048 frames beside the rest.
 add_test(NAME hls.csim COMMAND zt_hls_csim --skip max)

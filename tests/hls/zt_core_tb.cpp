@@ -2,8 +2,9 @@
 // function on real frames and compares every output byte with the CPU
 // reference, zt::planes_reference, bit for bit.
 //
-// Frames: an AprilTag scene rendered from libapriltag's tag bitmaps (and proven
-// to be one by detecting its tags), random images, border-hostile patterns, odd
+// Frames: AprilTag scenes (drawn here from libapriltag's tag bitmaps, and in
+// perspective by the project's renderer, tools/render), each proven to be one
+// by libapriltag detecting its tags; random images, border-hostile patterns, odd
 // sizes, the smallest (16x16) and largest (2048x2048) frame, non-trivial
 // strides, every combination of plane-enable bits, several blur sigmas and
 // arbitrary unit-gain coefficient sets, and invalid arguments the core must
@@ -41,6 +42,15 @@
 #include <zynqtag/cpu_planes.hpp>
 
 #include "zt_core.hpp"
+
+// The CMake build links the project's renderer (tools/render, which needs
+// OpenCV); Vitis HLS's own csim (run_hls.tcl) builds without it.
+#ifndef ZT_TB_RENDER
+#define ZT_TB_RENDER 0
+#endif
+#if ZT_TB_RENDER
+#include "render.hpp"
+#endif
 
 namespace {
 
@@ -231,9 +241,9 @@ Frame scene_frame(const TagBitmaps& tags, int w, int h, uint64_t seed, int* ids)
     return f;
 }
 
-// Proof that the scene is what it claims: libapriltag's own detector finds
-// both tags in it.
-void check_scene_detects(const TagBitmaps& tags, Frame& f, const int* ids) {
+// Proof that a scene is what it claims: libapriltag's own detector finds every
+// tag placed in it.
+void check_scene_detects(const TagBitmaps& tags, Frame& f, const std::vector<int>& ids) {
     apriltag_detector_t* td = apriltag_detector_create();
     if (td == nullptr)
         throw std::runtime_error("libapriltag: apriltag_detector_create() failed");
@@ -241,22 +251,71 @@ void check_scene_detects(const TagBitmaps& tags, Frame& f, const int* ids) {
     td->nthreads = 1;
     image_u8_t im = {f.width, f.height, f.width, f.px.data()};
     zarray_t* dets = apriltag_detector_detect(td, &im);
-    bool found[2] = {false, false};
+    std::vector<int> found;
     for (int i = 0; i < zarray_size(dets); ++i) {
         apriltag_detection_t* d = nullptr;
         zarray_get(dets, i, &d);
-        for (int t = 0; t < 2; ++t)
-            found[t] = found[t] || d->id == ids[t];
+        found.push_back(d->id);
     }
     apriltag_detections_destroy(dets);
     apriltag_detector_remove_family(td, tags.family());
     apriltag_detector_destroy(td);
-    if (!found[0] || !found[1])
-        throw std::runtime_error("rendered scene " + std::to_string(f.width) + "x" +
-                                 std::to_string(f.height) + ": libapriltag does not detect tags " +
-                                 std::to_string(ids[0]) + " and " + std::to_string(ids[1]) +
-                                 " in it");
+    for (int id : ids) {
+        if (std::find(found.begin(), found.end(), id) == found.end())
+            throw std::runtime_error(
+                "scene " + std::to_string(f.width) + "x" + std::to_string(f.height) +
+                ": libapriltag does not detect tag " + std::to_string(id) + " in it");
+    }
 }
+
+#if ZT_TB_RENDER
+// A perspective scene from the project's renderer (tools/render, zt_render):
+// three tag36h11 tags at oblique poses under a pinhole camera, with an
+// illumination gradient and sensor noise.
+Frame rendered_frame(int w, int h, std::vector<int>* ids) {
+    zt::render::Scene s;
+    s.camera = zt::CameraModel::from_vertical_fov(w, h, 55.0);
+    const struct {
+        int id;
+        double x, y, z, rx, ry, rz, size;
+    } place[] = {{5, -0.13, 0.02, 0.62, 0.35, -0.45, 0.1, 0.12},
+                 {11, 0.11, 0.05, 0.5, -0.25, 0.5, 0.3, 0.1},
+                 {23, 0.0, -0.11, 0.75, 0.6, 0.0, -0.2, 0.09}};
+    for (const auto& p : place) {
+        zt::render::TagSpec t;
+        t.family = "tag36h11";
+        t.id = p.id;
+        t.size = p.size;
+        t.margin = 1.0;
+        t.pose.R = zt::render::rotation_from_rvec(p.rx, p.ry, p.rz);
+        t.pose.t = {p.x, p.y, p.z};
+        s.tags.push_back(t);
+        ids->push_back(p.id);
+    }
+    s.background = 110;
+    s.black = 30;
+    s.white = 220;
+    s.illum_gx = 0.3;
+    s.illum_gy = -0.2;
+    s.noise_sigma = 2.0;
+    s.supersample = 4;
+    s.seed = 3;
+    const zt::render::Rendered r = zt::render::render(s);
+    if (r.image.width() != w || r.image.height() != h)
+        throw std::runtime_error("zt_render gave a " + std::to_string(r.image.width()) + "x" +
+                                 std::to_string(r.image.height()) + " image, not " +
+                                 std::to_string(w) + "x" + std::to_string(h));
+    for (const auto& t : r.truth) {
+        if (!t.in_image || !t.facing)
+            throw std::runtime_error("zt_render: tag " + std::to_string(t.id) +
+                                     " is not wholly in the image facing the camera");
+    }
+    Frame f = make_frame(w, h);
+    for (int y = 0; y < h; ++y)
+        std::memcpy(&f.at(0, y), r.image.view().row(y), static_cast<std::size_t>(w));
+    return f;
+}
+#endif
 
 // ---------------------------------------------------------------------------
 // Memory: 64-bit beat buffers with guard beats and a canary byte.
@@ -477,7 +536,7 @@ std::vector<Case> all_cases(const TagBitmaps& tags) {
         return [&tags, w, h, seed]() {
             int ids[2];
             Frame f = scene_frame(tags, w, h, seed, ids);
-            check_scene_detects(tags, f, ids);
+            check_scene_detects(tags, f, {ids[0], ids[1]});
             return f;
         };
     };
@@ -496,6 +555,25 @@ std::vector<Case> all_cases(const TagBitmaps& tags) {
         c.theta_stride = 2048;
         add(c);
     }
+#if ZT_TB_RENDER
+    // The project renderer's perspective scene, default sigma and a strong blur.
+    for (uint32_t centi : {80u, 200u}) {
+        Case c;
+        c.name = "render 640x480 perspective sigma " + std::string(centi == 80 ? "0.80" : "2.00");
+        c.frame = [&tags]() {
+            std::vector<int> ids;
+            Frame f = rendered_frame(640, 480, &ids);
+            check_scene_detects(tags, f, ids);
+            return f;
+        };
+        c.k = coefs_for_centi(centi);
+        c.src_stride = 704;
+        c.quick = false;
+        add(c);
+    }
+#else
+    std::printf("note: the perspective render cases are not built (ZT_TB_RENDER=0)\n");
+#endif
     // Sigmas on a smaller scene: no blur, the extremes, and between.
     for (uint32_t centi : {0u, 50u, 100u, 137u, 200u}) {
         Case c;
@@ -503,6 +581,7 @@ std::vector<Case> all_cases(const TagBitmaps& tags) {
                  std::to_string(centi % 100 / 10) + std::to_string(centi % 10);
         c.frame = scene(320, 240, 2 + centi);
         c.k = coefs_for_centi(centi);
+        c.quick = centi == 100;  // one scene in co-simulation is enough (~79k cycles each)
         add(c);
     }
     // Random images at odd and extreme sizes, with random padded strides.
