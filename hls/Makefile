@@ -43,12 +43,15 @@ help:
 # --- what is missing, said plainly ---------------------------------------------
 # Every missing tool is named (not just the first), with where it comes from.
 define need_tools
-	@missing=""; for t in $(1); do command -v $$t >/dev/null 2>&1 || missing="$$missing $$t"; done; \
+	@missing=""; for t in $(1); do found=""; \
+	  for alt in $$(echo $$t | tr '/' ' '); do command -v $$alt >/dev/null 2>&1 && found=1; done; \
+	  [ -n "$$found" ] || missing="$$missing $$t"; done; \
 	if [ -n "$$missing" ]; then \
 	  echo "make -C hls $(2): not on PATH:$$missing"; \
-	  echo "  vitis_hls: AMD Vitis HLS 2022.2 or later with Zynq-7000 device support;"; \
+	  echo "  vitis_hls or vitis-run: AMD Vitis HLS 2022.2 or later with Zynq-7000 device support;"; \
 	  echo "             source <install>/Vitis_HLS/<version>/settings64.sh"; \
-	  echo "             (2023.2 and later: <install>/Vitis/<version>/settings64.sh)"; \
+	  echo "             (2023.2 and later: <install>/Vitis/<version>/settings64.sh; from 2024.2"; \
+	  echo "             the unified vitis-run --mode hls is used when vitis_hls is gone)"; \
 	  echo "  vivado, bootgen: AMD Vivado 2022.2 or later (bootgen ships with it);"; \
 	  echo "             source <install>/Vivado/<version>/settings64.sh"; \
 	  echo "  Then run this again. The C simulation needs none of them: make hls-csim, make test."; \
@@ -56,21 +59,25 @@ define need_tools
 endef
 
 need-vitis:
-	$(call need_tools,vitis_hls,ip)
+	$(call need_tools,vitis_hls/vitis-run,ip)
 need-bitstream-tools:
-	$(call need_tools,vitis_hls vivado bootgen,bitstream)
+	$(call need_tools,vitis_hls/vitis-run vivado bootgen,bitstream)
 
 # --- Vitis HLS ------------------------------------------------------------------
+# vitis_hls (2022.2 ..), else the unified CLI's vitis-run (2024.2 ..), which runs
+# the same Tcl.
+VITIS_HLS := $(if $(shell command -v vitis_hls 2>/dev/null),vitis_hls -f,vitis-run --mode hls --tcl)
+
 ip: need-vitis $(IP_STAMP)
 
 $(IP_STAMP): $(HLS_SRC) ../tests/hls/zt_core_tb.cpp
 	ZT_BOARD=$(BOARD) ZT_CLOCK_MHZ=$(CLOCK_MHZ) ZT_OUT=$(OUT_ABS) CSIM=$(CSIM) CSYNTH=1 \
-	  COSIM=0 EXPORT=1 vitis_hls -f run_hls.tcl
+	  COSIM=0 EXPORT=1 $(VITIS_HLS) run_hls.tcl
 	@test -f $@ || { echo "make -C hls ip: Vitis HLS finished without exporting $@"; exit 1; }
 
 cosim: need-vitis
 	ZT_BOARD=$(BOARD) ZT_CLOCK_MHZ=$(CLOCK_MHZ) ZT_OUT=$(OUT_ABS) CSIM=$(CSIM) CSYNTH=1 \
-	  COSIM=1 EXPORT=1 vitis_hls -f run_hls.tcl
+	  COSIM=1 EXPORT=1 $(VITIS_HLS) run_hls.tcl
 
 # --- Vivado + bootgen -------------------------------------------------------------
 # All three tools are checked before the (long) HLS run starts.

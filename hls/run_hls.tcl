@@ -1,6 +1,7 @@
 # Vitis HLS flow of the zynqtag core (Vitis HLS 2022.2 or later).
 #
-#   cd hls && vitis_hls -f run_hls.tcl          (or: make -C hls ip)
+#   cd hls && vitis_hls -f run_hls.tcl          (or: make -C hls ip; from 2024.2 also
+#                                                vitis-run --mode hls --tcl run_hls.tcl)
 #
 # Steps, switched by environment variables (1 = run, 0 = skip):
 #   CSIM    C simulation: the testbench tests/hls/zt_core_tb.cpp against the

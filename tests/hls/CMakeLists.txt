@@ -34,6 +34,13 @@ add_test(NAME hls.csim COMMAND zt_hls_csim --skip max)
 add_test(NAME hls.csim_max_frame COMMAND zt_hls_csim --only max)
 set_tests_properties(hls.csim hls.csim_max_frame PROPERTIES LABELS hls TIMEOUT 900)
 
+# The stand-ins behave as the Xilinx types in what the core relies on.
+add_executable(zt_hls_standin_test standin_test.cpp)
+target_link_libraries(zt_hls_standin_test PRIVATE zt_hls_core GTest::gtest_main zt_warnings
+                      zt_hls_pragmas)
+add_test(NAME hls.standins COMMAND zt_hls_standin_test)
+set_tests_properties(hls.standins PROPERTIES LABELS hls TIMEOUT 60)
+
 # Register map: the real sources must agree; the self-test proves the check
 # catches every kind of disagreement (altered copies of the same sources).
 add_executable(zt_hls_regmap_check regmap_check.cpp)

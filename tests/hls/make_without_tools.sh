@@ -4,7 +4,7 @@
 #   make_without_tools.sh ROOT
 set -u
 root=$1
-for t in vitis_hls vivado bootgen; do
+for t in vitis_hls vitis-run vivado bootgen; do
 	if command -v "$t" >/dev/null 2>&1; then
 		echo "SKIP: $t is on PATH here ($(command -v "$t")); this test is for machines without it"
 		exit 77
