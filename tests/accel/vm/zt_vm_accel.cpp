@@ -389,6 +389,63 @@ void check_vivid(uint32_t fourcc, const char* fname) {
     }
 }
 
+bool write_sysfs(const std::string& path, const std::string& value);
+
+// The model's fault knobs: a job that never finishes comes back (by the
+// driver's watchdog) as a failed frame: DeviceError naming the flag, counted,
+// the slot freed, the next frame right; a late job makes dequeue time out
+// without losing the frame.
+void check_faults() {
+    const std::string dir = "/sys/kernel/debug/zynqtag/" + env("ZT_PDEV") + "/";
+    if (::access((dir + "never_finish").c_str(), W_OK) != 0) {
+        check(false, "fault_never_finish_reported", "no " + dir + "never_finish (debugfs?)");
+        return;
+    }
+    try {
+        zt::AccelConfig c = config(zt::BackendKind::V4l2, 320, 240);
+        c.planes = zt::kPlanesGradient;
+        c.timeout_ms = 20000;  // longer than the driver's watchdog
+        auto acc = zt::Accelerator::open(c);
+        auto frame = test_frame(320, 240, 11);
+        zt::PlaneSet want;
+        cpu_planes(frame.view(), c.sigma_centi, c.planes, want);
+        write_sysfs(dir + "never_finish", "1");
+        acc->queue(frame.view(), 0);
+        acc->queue(frame.view(), 1);
+        std::string m;
+        try {
+            acc->dequeue(-1);
+        } catch (const zt::DeviceError& e) {
+            m = e.what();
+        }
+        auto o = acc->dequeue(-1);
+        const bool next_ok =
+            o && o->cookie() == 1 && diff_planes(o->planes(), masked_in(want, c.planes)) == 0;
+        o.reset();
+        const auto st = acc->stats();
+        check(m.find("V4L2_BUF_FLAG_ERROR") != std::string::npos && st.frame_errors == 1 &&
+                  next_ok && acc->free_slots() == 2,
+              "fault_never_finish_reported",
+              "error: '" + m + "', frame_errors " + std::to_string(st.frame_errors) +
+                  ", next frame " + (next_ok ? "bit-exact" : "WRONG"));
+
+        write_sysfs(dir + "finish_late_ms", "1500");
+        acc->queue(frame.view(), 2);
+        const bool timed_out = !acc->dequeue(200).has_value();
+        auto late = acc->dequeue(-1);
+        const bool late_ok = late && late->cookie() == 2 &&
+                             diff_planes(late->planes(), masked_in(want, c.planes)) == 0;
+        write_sysfs(dir + "finish_late_ms", "0");
+        check(timed_out && late_ok, "fault_finish_late_times_out_then_completes",
+              std::string("dequeue(200 ms) ") + (timed_out ? "timed out" : "did NOT time out") +
+                  ", then the frame came " + (late_ok ? "bit-exact" : "WRONG"));
+    } catch (const std::exception& e) {
+        write_sysfs(dir + "never_finish", "0");
+        write_sysfs(dir + "finish_late_ms", "0");
+        check(false, "fault_injection", e.what());
+    }
+}
+
 bool write_sysfs(const std::string& path, const std::string& value) {
     const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
     if (fd < 0)
@@ -575,6 +632,7 @@ int mode_all() {
     check_vivid(V4L2_PIX_FMT_YUYV, "YUYV");
     check_vgem();
     check_dma_heaps();
+    check_faults();
     check_unbind();
     std::printf("zt-vm-accel: %d checks, %d failed\n", g_checks, g_failures);
     return g_failures ? 1 : 0;

@@ -22,6 +22,7 @@ fail() { echo "check $1: FAIL ${2:-}"; rc=1; }
 
 [ -x "$bin" ] || { echo "accel: $bin not found (make armhf builds it)"; exit 1; }
 
+grep -q " /sys/kernel/debug " /proc/mounts || mount -t debugfs none /sys/kernel/debug
 "$bin" all || rc=1
 "$bin" bench || true
 
