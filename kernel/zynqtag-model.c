@@ -149,13 +149,15 @@ static void zt_model_compute(struct zt_model *m, const struct zt_job *job,
 			s32 gx = zt_gradient(cur[zt_clamp_coord(x + 1, w)],
 					     cur[zt_clamp_coord(x - 1, w)]);
 			s32 gy = zt_gradient(next[x], prev[x]);
+			u16 mg, th;
 
+			zt_polar(gx, gy, &mg, &th);
 			if (bl)
 				bl[x] = zt_blur_to_u8(cur[x]);
 			if (ml)
-				put_unaligned_le16(zt_magnitude(gx, gy), ml + 2 * x);
+				put_unaligned_le16(mg, ml + 2 * x);
 			if (tl)
-				put_unaligned_le16(zt_theta(gx, gy), tl + 2 * x);
+				put_unaligned_le16(th, tl + 2 * x);
 		}
 		if (bl)
 			zt_model_pad(bl, w);
@@ -188,43 +190,55 @@ static void *zt_model_map(struct zt_model *m, u32 addr, size_t size)
 	return p;
 }
 
-static bool zt_model_job_valid(struct zt_model *m, const struct zt_job *job)
+/*
+ * The core's acceptance rule (zt_core_args_valid() of hls/zt_core.hpp):
+ * sizes within the line buffers, the source stride and each enabled
+ * plane's stride a multiple of 8 holding a line rounded up to beats, unit
+ * gain coefficients. Plane bits above ZT_REG_PLANES_ALL are ignored.
+ */
+static bool zt_model_stride_ok(u32 stride, u32 width, u32 bpp)
 {
+	return IS_ALIGNED(stride, ZT_HW_ALIGN) &&
+	       stride >= ALIGN(width * bpp, ZT_HW_BEAT_BYTES);
+}
+
+static bool zt_model_job_valid(const struct zt_job *job)
+{
+	const u16 *c = job->coefs.c;
 	u32 w = job->width;
 
 	if (w < ZT_MIN_WIDTH || w > ZT_MAX_WIDTH ||
 	    job->height < ZT_MIN_HEIGHT || job->height > ZT_MAX_HEIGHT)
 		return false;
-	if (job->src_stride < ALIGN(w, ZT_HW_ALIGN) ||
-	    !IS_ALIGNED(job->src_stride, ZT_HW_ALIGN))
+	if (!zt_model_stride_ok(job->src_stride, w, 1))
 		return false;
 	if ((job->planes & ZT_REG_PLANES_BLUR) &&
-	    (job->blur_stride < ALIGN(w, ZT_HW_ALIGN) ||
-	     !IS_ALIGNED(job->blur_stride, ZT_HW_ALIGN)))
+	    !zt_model_stride_ok(job->blur_stride, w, 1))
 		return false;
 	if ((job->planes & ZT_REG_PLANES_MAG) &&
-	    (job->mag_stride < ALIGN(2 * w, ZT_HW_ALIGN) ||
-	     !IS_ALIGNED(job->mag_stride, ZT_HW_ALIGN)))
+	    !zt_model_stride_ok(job->mag_stride, w, 2))
 		return false;
 	if ((job->planes & ZT_REG_PLANES_THETA) &&
-	    (job->theta_stride < ALIGN(2 * w, ZT_HW_ALIGN) ||
-	     !IS_ALIGNED(job->theta_stride, ZT_HW_ALIGN)))
+	    !zt_model_stride_ok(job->theta_stride, w, 2))
 		return false;
-	return job->planes && !(job->planes & ~ZT_REG_PLANES_ALL);
+	return c[0] + 2 * (c[1] + c[2] + c[3]) == ZT_COEF_ONE;
 }
 
-/* Runs one job; false when the core would hang (bad arguments, bus error). */
+/*
+ * Runs one job. Invalid arguments: like the core, touch no memory and
+ * finish at once (true). A bus error (an address that is not RAM) hangs
+ * the core: false, the job never finishes.
+ */
 static bool zt_model_run(struct zt_model *m, const struct zt_job *job)
 {
 	size_t h = job->height;
 	void *src, *blur = NULL, *mag = NULL, *theta = NULL;
 	bool ok = false;
 
-	if (!zt_model_job_valid(m, job)) {
-		dev_err_ratelimited(m->zt->dev,
-				    "model: invalid arguments %ux%u planes %#x\n",
-				    job->width, job->height, job->planes);
-		return false;
+	if (!zt_model_job_valid(job)) {
+		dev_dbg(m->zt->dev, "model: refused %ux%u planes %#x\n",
+			job->width, job->height, job->planes);
+		return true;
 	}
 	src = zt_model_map(m, job->src_addr, job->src_stride * h);
 	if (!src)

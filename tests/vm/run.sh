@@ -1,0 +1,197 @@
+#!/usr/bin/env bash
+# The VM bench: for each kernel series given (6.1, 6.12), boots Debian's
+# armhf kernel in qemu-system-arm -M virt with the zynqtag model's node
+# (devicetree/vm/make-vm-dtb.sh) and a busybox initramfs, runs
+# tests/vm/guest/guest.sh inside (v4l2-compliance, a v4l2-ctl pipeline,
+# stress, faults, hooks from tests/vm/guest.d/), gets the results back from
+# a second virtio disk, compares the pipeline's planes with the CPU
+# backend (build/bin/zynqtag-planes) byte for byte, and prints one summary
+# line per kernel. Exit status non-zero on any failure.
+#
+#   tests/vm/run.sh 6.1 6.12        (make vm-test; KERNELS=6.1 for one)
+# Needs: make kernel (zynqtag.ko per kernel), build/bin/zynqtag-planes,
+# optionally build-armhf/ (binaries for the hooks).
+set -uo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+top=$(cd "$here/../.." && pwd)
+vm=$top/build/vm
+QEMU_TIMEOUT=${ZT_VM_TIMEOUT:-1200}
+QEMU_SMP=${ZT_VM_SMP:-2}
+planes_tool=$top/build/bin/zynqtag-planes
+W=320 H=240
+
+die() { echo "vm-test: $*" >&2; exit 1; }
+[ $# -gt 0 ] || die "usage: run.sh 6.1|6.12..."
+for t in qemu-system-arm dtc depmod cpio gzip arm-linux-gnueabihf-gcc xz; do
+	command -v $t >/dev/null || die "$t not found (run make setup)"
+done
+[ -x "$planes_tool" ] || die "$planes_tool missing (make build)"
+"$here/fetch.sh" "$@" >/dev/null || die "fetch failed"
+
+# The guest's stress program, static armhf, with the shared headers.
+stress=$vm/zt-stress
+if [ ! -x "$stress" ] || [ "$here/zt-stress.c" -nt "$stress" ] ||
+	[ "$top/include/zynqtag/pixel.h" -nt "$stress" ]; then
+	arm-linux-gnueabihf-gcc -static -O2 -Wall -Wextra -Werror -I"$top/include" \
+		-I"$top/kernel/uapi" -o "$stress" "$here/zt-stress.c" || die "cannot build zt-stress"
+fi
+
+# The test frame: deterministic, edges and texture, 8-bit grey.
+frame=$vm/frame-${W}x${H}.raw
+python3 - "$frame" $W $H <<'PY'
+import sys
+path, w, h = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+r = 12345
+out = bytearray()
+for y in range(h):
+    for x in range(w):
+        r = (r * 1103515245 + 12345) & 0x7fffffff
+        v = (x * 255 // w + y * 128 // h) // 2
+        if ((x // 20) + (y // 20)) % 2:
+            v += 90
+        if (x - w // 2) ** 2 + (y - h // 2) ** 2 < (h // 4) ** 2:
+            v = 255 - v
+        v += (r >> 16) % 24
+        out.append(max(0, min(255, v)))
+open(path, "wb").write(out)
+PY
+
+# module closure: names -> their files and dependencies (from modules.dep)
+mod_closure() { # root kver names...
+	local root=$1 kver=$2
+	shift 2
+	local dep=$root/lib/modules/$kver/modules.dep
+	python3 - "$dep" "$@" <<'PY'
+import sys, re
+dep = {}
+for line in open(sys.argv[1]):
+    k, _, v = line.partition(":")
+    dep[k.strip()] = v.split()
+byname = {re.sub(r"\.ko(\.xz|\.zst|\.gz)?$", "", k.rsplit("/", 1)[-1]).replace("-", "_"): k for k in dep}
+seen, todo = set(), [byname[n.replace("-", "_")] for n in sys.argv[2:]]
+while todo:
+    m = todo.pop()
+    if m in seen:
+        continue
+    seen.add(m)
+    todo += dep[m]
+print("\n".join(sorted(seen)))
+PY
+}
+
+build_initramfs() { # series -> $d/initrd.gz
+	local k=$1
+	local d=$vm/$1
+	. "$d/env.sh"
+	local root=$d/root
+	local mods=$root/lib/modules/$ZT_KVER
+	[ -s "$mods/modules.dep" ] && [ "$mods/modules.dep" -nt "$d/stamp" ] || depmod -b "$root" "$ZT_KVER"
+	local ir=$d/initramfs
+	rm -rf "$ir"
+	mkdir -p "$ir"/{bin,sbin,lib,usr/bin,zt/bin,zt/data,zt/guest.d,opt/zt/bin,opt/zt/lib,lib/modules/zt}
+	local u=$vm/userland/root
+	cp "$u/bin/busybox" "$ir/bin/busybox"
+	ln -s busybox "$ir/bin/sh"
+	cp -a "$u/lib/." "$ir/lib/"
+	mkdir -p "$ir/usr/lib"
+	cp -a "$u/usr/lib/arm-linux-gnueabihf" "$ir/usr/lib/"
+	cp "$u/usr/bin/v4l2-ctl" "$u/usr/bin/v4l2-compliance" "$ir/usr/bin/"
+	# kernel modules: the closure of what the tests load, decompressed
+	local m
+	while read -r m; do
+		[ -n "$m" ] || continue
+		mkdir -p "$ir/lib/modules/$ZT_KVER/$(dirname "$m")"
+		case $m in
+		*.xz) xz -dc "$mods/$m" >"$ir/lib/modules/$ZT_KVER/${m%.xz}" ;;
+		*) cp "$mods/$m" "$ir/lib/modules/$ZT_KVER/$m" ;;
+		esac
+	done < <(mod_closure "$root" "$ZT_KVER" videobuf2-dma-contig v4l2-mem2mem vivid vgem virtio_mmio virtio_blk)
+	cp "$mods/modules.order" "$mods/modules.builtin" "$mods/modules.builtin.modinfo" "$ir/lib/modules/$ZT_KVER/" 2>/dev/null
+	depmod -b "$ir" "$ZT_KVER"
+	cp "$top/build/kernel/$k/zynqtag.ko" "$ir/lib/modules/zt/"
+	cp "$stress" "$ir/zt/bin/"
+	cp "$frame" "$ir/zt/data/frame.raw"
+	cp "$here/guest/init" "$ir/init"
+	cp "$here/guest/guest.sh" "$ir/zt/guest.sh"
+	cp "$here"/guest.d/*.sh "$ir/zt/guest.d/" 2>/dev/null || true
+	# the armhf build of lib/ and tools/ for the hooks
+	local arm=$top/build-armhf
+	if [ -d "$arm/bin" ]; then
+		cp -a "$arm/bin/." "$ir/opt/zt/bin/"
+		find "$arm" -name 'lib*.so*' \( -type f -o -type l \) -exec cp -a {} "$ir/opt/zt/lib/" \;
+	fi
+	(cd "$ir" && find . | cpio -o -H newc --quiet | gzip -1) >"$d/initrd.gz"
+}
+
+summary=()
+fail=0
+for k in "$@"; do
+	d=$vm/$k
+	. "$d/env.sh"
+	t0=$(date +%s)
+	ko=$top/build/kernel/$k/zynqtag.ko
+	[ -f "$ko" ] || die "$ko missing (make kernel)"
+	echo "vm-test $k: building the initramfs"
+	build_initramfs "$k" || die "initramfs for $k failed"
+
+	# the virt machine's tree plus the model's node, from devicetree/
+	rm -f "$d/base.dtb" "$d/vm.dtb"
+	qemu-system-arm -M virt,dumpdtb="$d/base.dtb" -cpu cortex-a15 -m 512 -smp "$QEMU_SMP" \
+		-display none >/dev/null 2>&1 || die "cannot dump the virt dtb"
+	"$top/devicetree/vm/make-vm-dtb.sh" "$d/base.dtb" "$d/vm.dtb" >"$d/dtb.log" 2>&1 ||
+		die "make-vm-dtb.sh failed: $(cat "$d/dtb.log")"
+
+	rm -rf "$d/results" "$d/out.img"
+	mkdir -p "$d/results"
+	truncate -s 64M "$d/out.img"
+	echo "vm-test $k: booting $ZT_KVER (console: build/vm/$k/console.log)"
+	timeout -k 10 "$QEMU_TIMEOUT" qemu-system-arm -M virt -cpu cortex-a15 -m 512 -smp "$QEMU_SMP" \
+		-kernel "$d/root/boot/vmlinuz-$ZT_KVER" -initrd "$d/initrd.gz" -dtb "$d/vm.dtb" \
+		-append "console=ttyAMA0 cma=128M panic=-1 loglevel=6 zt.kernel=$k" \
+		-drive file="$d/out.img",if=none,format=raw,id=out -device virtio-blk-device,drive=out \
+		-display none -monitor none -serial file:"$d/console.log" -no-reboot
+	qrc=$?
+	tar -xf "$d/out.img" -C "$d/results" 2>/dev/null
+	res=$d/results/results
+	if [ ! -s "$res" ]; then
+		# no results disk: fall back on the console's RESULT lines
+		grep -a '^RESULT ' "$d/console.log" >"$d/results/results" 2>/dev/null
+	fi
+	[ $qrc -eq 0 ] || echo "RESULT qemu FAIL exit $qrc (timeout ${QEMU_TIMEOUT}s?)" >>"$res"
+	grep -aq 'ZT-GUEST: all checks run' "$d/console.log" ||
+		echo "RESULT guest-complete FAIL the guest did not finish its checks" >>"$res"
+
+	# the pipeline's planes against the CPU backend, byte for byte
+	while read -r _ name fmt sigma size; do
+		ref=$d/results/ref-$name
+		mkdir -p "$ref"
+		s=$(printf '%d.%02d' $((sigma / 100)) $((sigma % 100)))
+		if ! "$planes_tool" --raw --gray-raw ${W}x${H} --sigma "$s" --out "$ref" "$frame" >"$ref/log" 2>&1; then
+			echo "RESULT $name FAIL zynqtag-planes failed: $(tail -n 1 "$ref/log")" >>"$res"
+			continue
+		fi
+		base=$ref/$(basename "$frame" .raw)
+		if [ "$fmt" = ZTMT ]; then
+			cat "$base.mag.raw" "$base.theta.raw" >"$ref/expected"
+		else
+			cat "$base.blur.raw" >"$ref/expected"
+		fi
+		if cmp -s "$ref/expected" "$d/results/$name.raw"; then
+			echo "RESULT $name PASS $fmt sigma $s: $size bytes identical to the CPU backend" >>"$res"
+		else
+			echo "RESULT $name FAIL $fmt sigma $s: differs from the CPU backend ($(cmp "$ref/expected" "$d/results/$name.raw" 2>&1 | head -n 1))" >>"$res"
+		fi
+	done < <(cat "$d/results/pipelines" 2>/dev/null)
+	[ -s "$d/results/pipelines" ] || echo "RESULT pipeline FAIL no pipeline output came back" >>"$res"
+
+	sed 's/^/  /' "$res"
+	np=$(grep -c '^RESULT [^ ]* PASS' "$res")
+	nf=$(grep -c '^RESULT [^ ]* FAIL' "$res")
+	comp=$(sed -n 's/^Total for .*: \([0-9]*\), Succeeded: \([0-9]*\), Failed: \([0-9]*\), Warnings: \([0-9]*\)/\1 tests, \3 failed, \4 warnings/p' "$d/results/compliance.total" 2>/dev/null)
+	compe=$(sed -n 's/^Total for .*: \([0-9]*\), Succeeded: \([0-9]*\), Failed: \([0-9]*\), Warnings: \([0-9]*\)/\1 tests, \3 failed, \4 warnings/p' "$d/results/compliance-dmabuf.total" 2>/dev/null)
+	t=$(($(date +%s) - t0))
+	if [ "$nf" -eq 0 ] && [ "$np" -gt 0 ]; then verdict=PASS; else verdict=FAIL; fail=1; fi
+	summary+=("vm-test $k ($ZT_KVER): $verdict, $np passed, $nf failed; v4l2-compliance -s: ${comp:-none}; -s -e vivid: ${compe:-none}; ${t}s")
+done
+printf '%s\n' "${summary[@]}"
+exit $fail
