@@ -32,7 +32,10 @@ target_compile_definitions(zt_hls_csim PRIVATE ZT_TB_RENDER=1)
 # Two entries so ctest -j2 runs the two 2048x2048 frames beside the rest.
 add_test(NAME hls.csim COMMAND zt_hls_csim --skip max)
 add_test(NAME hls.csim_max_frame COMMAND zt_hls_csim --only max)
-set_tests_properties(hls.csim hls.csim_max_frame PROPERTIES LABELS hls TIMEOUT 900)
+# The co-simulation set (what run_hls.tcl's cosim runs), as C simulation.
+add_test(NAME hls.csim_cosim_set COMMAND zt_hls_csim --quick)
+set_tests_properties(hls.csim hls.csim_max_frame hls.csim_cosim_set
+  PROPERTIES LABELS hls TIMEOUT 900)
 
 # The stand-ins behave as the Xilinx types in what the core relies on.
 add_executable(zt_hls_standin_test standin_test.cpp)

@@ -19,8 +19,9 @@
 //  - a disabled plane, and every plane of a refused frame, is untouched.
 //
 // Usage: zt_core_tb [--quick] [--only SUBSTR] [--skip SUBSTR] [--list]
-//   --quick  small frames only (for C/RTL co-simulation: every buffer fits
-//            the m_axi depth of ZT_HLS_COSIM_DEPTH_BEATS beats).
+//   --quick  small frames only, for C/RTL co-simulation: every plane fits the
+//            m_axi depth of ZT_HLS_COSIM_DEPTH_BEATS beats, every buffer is at
+//            least that large, and no pointer is null.
 // Exit status 0 only if every selected case passed and at least one ran.
 #include <apriltag.h>
 #include <tag36h11.h>
@@ -322,10 +323,18 @@ Frame rendered_frame(int w, int h, std::vector<int>* ids) {
 // ---------------------------------------------------------------------------
 constexpr std::size_t kGuardBeats = 4;
 
+// In C/RTL co-simulation (--quick) Vitis copies `depth` beats of every m_axi
+// argument into the RTL memory model and back, whatever the frame's size: each
+// buffer then holds at least ZT_HLS_COSIM_DEPTH_BEATS beats after the core's
+// pointer (the part past the plane is checked like a guard).
+std::size_t g_min_beats = 0;
+
 class BeatBuffer {
   public:
     BeatBuffer(std::size_t bytes, uint8_t canary)
-        : beats_((bytes + 7) / 8 + 2 * kGuardBeats), bytes_(bytes), canary_(canary) {
+        : beats_(std::max((bytes + 7) / 8, g_min_beats) + 2 * kGuardBeats),
+          bytes_(bytes),
+          canary_(canary) {
         std::memset(raw(), canary, beats_.size() * 8);
     }
     zt_beat_t* core() { return beats_.data() + kGuardBeats; }  // what the core gets
@@ -666,6 +675,7 @@ std::vector<Case> all_cases(const TagBitmaps& tags) {
             c.mag_stride = 120;
             c.theta_stride = 136;
             c.null_disabled = null_disabled != 0;
+            c.quick = !c.null_disabled;  // co-simulation copies every m_axi buffer: no nulls
             add(c);
         }
     }
@@ -752,6 +762,7 @@ int main(int argc, char** argv) {
         const std::string a = argv[i];
         if (a == "--quick") {
             quick = true;
+            g_min_beats = ZT_HLS_COSIM_DEPTH_BEATS;
         } else if (a == "--list") {
             list = true;
         } else if ((a == "--only" || a == "--skip") && i + 1 < argc) {
