@@ -1,8 +1,4 @@
 # zt_render: ground truth vs libapriltag, sampler exactness, CLI. Host only.
-add_library(zt_apriltag_ref STATIC apriltag_ref.cpp)
-target_link_libraries(zt_apriltag_ref PUBLIC zt_render PRIVATE zt_warnings)
-target_include_directories(zt_apriltag_ref PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-
 add_executable(test_render test_render_truth.cpp test_render_exact.cpp)
 target_link_libraries(test_render PRIVATE zt_apriltag_ref opencv_calib3d GTest::gtest_main
   zt_warnings)

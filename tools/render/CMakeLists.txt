@@ -1,6 +1,8 @@
 # zynqtag-render and zt_render, the scene renderer the tests and benches call
-# directly. Host only: it needs libapriltag (the families' bits) and OpenCV
-# (image files, blur), neither of which is installed for armhf.
+# directly; zt_apriltag_ref, libapriltag's detector and pose as the reference;
+# zt_pose_eval, the pose evaluation shared by tests/pose and `zynqtag-bench
+# pose`. Host only: they need libapriltag (the families' bits) and OpenCV
+# (image files, blur, solvePnP), neither of which is installed for armhf.
 if(ZT_CROSS_ARMHF)
   return()
 endif()
@@ -11,3 +13,15 @@ target_link_libraries(zt_render PUBLIC zynqtag PkgConfig::APRILTAG
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs zt_warnings)
 add_executable(zynqtag-render main.cpp)
 target_link_libraries(zynqtag-render PRIVATE zt_render zt_warnings)
+
+add_library(zt_apriltag_ref STATIC apriltag_ref.cpp)
+target_link_libraries(zt_apriltag_ref PUBLIC zt_render PRIVATE opencv_core opencv_imgproc
+  zt_warnings)
+
+add_library(zt_pose_eval STATIC pose_eval.cpp)
+target_link_libraries(zt_pose_eval PUBLIC zt_apriltag_ref zynqtag
+  PRIVATE opencv_core opencv_calib3d zt_warnings)
+
+if(TARGET zynqtag-bench)
+  target_link_libraries(zynqtag-bench PRIVATE zt_pose_eval)
+endif()

@@ -31,6 +31,8 @@ struct CameraModel {
 
     // Normalized image coordinates (X/Z, Y/Z) to distorted normalized ones.
     void distort(double x, double y, double& xd, double& yd) const;
+    // d(xd, yd) / d(x, y) of distort(), row-major 2 x 2.
+    void distort_jacobian(double x, double y, double J[4]) const;
     // Normalized (undistorted) coordinates to pixels, distortion applied.
     void project(double x, double y, double& u, double& v) const;
     // Pixels to undistorted normalized coordinates (Newton iteration on the

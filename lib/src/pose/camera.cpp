@@ -29,6 +29,16 @@ void CameraModel::distort(double x, double y, double& xd, double& yd) const {
     yd = y * radial + dist.p1 * (r2 + 2 * y * y) + 2 * dist.p2 * x * y;
 }
 
+void CameraModel::distort_jacobian(double x, double y, double J[4]) const {
+    const double r2 = x * x + y * y;
+    const double radial = 1 + r2 * (dist.k1 + r2 * (dist.k2 + r2 * dist.k3));
+    const double dr = dist.k1 + r2 * (2 * dist.k2 + 3 * dist.k3 * r2);  // d radial / d r2
+    J[0] = radial + 2 * x * x * dr + 2 * dist.p1 * y + 6 * dist.p2 * x;
+    J[1] = 2 * x * y * dr + 2 * dist.p1 * x + 2 * dist.p2 * y;
+    J[2] = 2 * x * y * dr + 2 * dist.p1 * x + 2 * dist.p2 * y;
+    J[3] = radial + 2 * y * y * dr + 6 * dist.p1 * y + 2 * dist.p2 * x;
+}
+
 void CameraModel::project(double x, double y, double& u, double& v) const {
     double xd = x, yd = y;
     if (dist.any())
@@ -46,16 +56,11 @@ bool CameraModel::unproject(double u, double v, double& x, double& y) const {
         return true;
     // Newton's method on distort(x, y) = (xd, yd), started at the distorted point.
     for (int it = 0; it < 50; ++it) {
-        const double r2 = x * x + y * y;
-        const double radial = 1 + r2 * (dist.k1 + r2 * (dist.k2 + r2 * dist.k3));
-        const double dr = dist.k1 + r2 * (2 * dist.k2 + 3 * dist.k3 * r2);  // d radial / d r2
-        double fx_, fy_;
+        double fx_, fy_, J[4];
         distort(x, y, fx_, fy_);
+        distort_jacobian(x, y, J);
         const double ex = fx_ - xd, ey = fy_ - yd;
-        const double a = radial + 2 * x * x * dr + 2 * dist.p1 * y + 6 * dist.p2 * x;
-        const double b = 2 * x * y * dr + 2 * dist.p1 * x + 2 * dist.p2 * y;
-        const double c = 2 * x * y * dr + 2 * dist.p1 * x + 2 * dist.p2 * y;
-        const double d = radial + 2 * y * y * dr + 6 * dist.p1 * y + 2 * dist.p2 * x;
+        const double a = J[0], b = J[1], c = J[2], d = J[3];
         const double det = a * d - b * c;
         if (!(det > 1e-12))
             return false;  // the distortion folds over here: outside its valid field

@@ -1,0 +1,533 @@
+// Planar pose: IPPE for both minima, Levenberg-Marquardt on SO(3) x R^3
+// through the full camera model (see pose.hpp, docs/pose.md).
+#include "zynqtag/pose.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "zynqtag/error.hpp"
+
+namespace zt {
+namespace {
+
+using Eigen::Matrix2d;
+using Eigen::Matrix3d;
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Matrix3d to_eigen(const Mat3& m) {
+    Matrix3d R;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+            R(r, c) = m[static_cast<std::size_t>(3 * r + c)];
+    return R;
+}
+
+RigidPose to_pose(const Matrix3d& R, const Vector3d& t) {
+    RigidPose p;
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c)
+            p.R[static_cast<std::size_t>(3 * r + c)] = R(r, c);
+        p.t[static_cast<std::size_t>(r)] = t(r);
+    }
+    return p;
+}
+
+// Closest rotation (polar decomposition through the SVD).
+Matrix3d orthonormalize(const Matrix3d& M) {
+    Eigen::JacobiSVD<Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Matrix3d R = svd.matrixU() * svd.matrixV().transpose();
+    if (R.determinant() < 0) {
+        Matrix3d U = svd.matrixU();
+        U.col(2) *= -1;
+        R = U * svd.matrixV().transpose();
+    }
+    return R;
+}
+
+Matrix3d exp_so3(const Vector3d& w) {
+    const double th = w.norm();
+    if (th < 1e-300)
+        return Matrix3d::Identity();
+    return Eigen::AngleAxisd(th, w / th).toRotationMatrix();
+}
+
+// Homography from plane points (X, Y) to normalized image points by the DLT
+// with Hartley's normalization.
+Matrix3d homography(const std::vector<Vector2d>& P, const std::vector<Vector2d>& p) {
+    auto norm_T = [](const std::vector<Vector2d>& v) {
+        Vector2d c = Vector2d::Zero();
+        for (const auto& x : v)
+            c += x;
+        c /= static_cast<double>(v.size());
+        double d = 0;
+        for (const auto& x : v)
+            d += (x - c).norm();
+        d /= static_cast<double>(v.size());
+        const double s = d > 0 ? std::sqrt(2.0) / d : 1.0;
+        Matrix3d T;
+        T << s, 0, -s * c.x(), 0, s, -s * c.y(), 0, 0, 1;
+        return T;
+    };
+    const Matrix3d T1 = norm_T(P), T2 = norm_T(p);
+    const int n = static_cast<int>(P.size());
+    Eigen::MatrixXd A(2 * n, 9);
+    for (int i = 0; i < n; ++i) {
+        const Vector3d a = T1 * P[static_cast<std::size_t>(i)].homogeneous();
+        const Vector3d b = T2 * p[static_cast<std::size_t>(i)].homogeneous();
+        A.row(2 * i) << 0, 0, 0, -a.x(), -a.y(), -1, b.y() * a.x(), b.y() * a.y(), b.y();
+        A.row(2 * i + 1) << a.x(), a.y(), 1, 0, 0, 0, -b.x() * a.x(), -b.x() * a.y(), -b.x();
+    }
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
+    const Eigen::VectorXd h = svd.matrixV().col(8);
+    Matrix3d Hn;
+    Hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
+    return T2.inverse() * Hn * T1;
+}
+
+// IPPE (Collins and Bartoli 2014, sections 4-5): the two rotations of a plane
+// whose homography to normalized image coordinates is H, the plane's origin
+// being the reference point.
+bool ippe_rotations(const Matrix3d& Hin, Matrix3d& R1, Matrix3d& R2) {
+    if (std::abs(Hin(2, 2)) < 1e-300)
+        return false;
+    const Matrix3d H = Hin / Hin(2, 2);
+    const double p = H(0, 2), q = H(1, 2);  // image of the reference point
+    Matrix2d J;                             // d(image) / d(plane) at the reference point
+    J << H(0, 0) - H(2, 0) * p, H(0, 1) - H(2, 1) * p, H(1, 0) - H(2, 0) * q,
+        H(1, 1) - H(2, 1) * q;
+    // Rv rotates the optical axis onto the reference point's ray.
+    const Vector3d v = Vector3d(p, q, 1).normalized();
+    Matrix3d Rv = Matrix3d::Identity();
+    const Vector3d axis = Vector3d::UnitZ().cross(v);
+    const double s = axis.norm(), c = v.z();
+    if (s > 1e-15)
+        Rv = Eigen::AngleAxisd(std::atan2(s, c), axis / s).toRotationMatrix();
+    Eigen::Matrix<double, 2, 3> P;
+    P << 1, 0, -p, 0, 1, -q;
+    const Matrix2d B = P * Rv.leftCols<2>();
+    if (std::abs(B.determinant()) < 1e-300)
+        return false;
+    const Matrix2d A = B.inverse() * J;
+    const Eigen::JacobiSVD<Matrix2d> svd(A);
+    const double gamma = svd.singularValues()(0);
+    if (!(gamma > 1e-300))
+        return false;
+    const Matrix2d Rt = A / gamma;
+    double b0 = std::sqrt(std::max(0.0, 1 - Rt(0, 0) * Rt(0, 0) - Rt(1, 0) * Rt(1, 0)));
+    double b1 = std::sqrt(std::max(0.0, 1 - Rt(0, 1) * Rt(0, 1) - Rt(1, 1) * Rt(1, 1)));
+    if (-(Rt(0, 0) * Rt(0, 1) + Rt(1, 0) * Rt(1, 1)) < 0)
+        b1 = -b1;
+    for (int k = 0; k < 2; ++k) {
+        const double sgn = k == 0 ? 1.0 : -1.0;
+        const Vector3d c0(Rt(0, 0), Rt(1, 0), sgn * b0);
+        const Vector3d c1(Rt(0, 1), Rt(1, 1), sgn * b1);
+        Matrix3d Rl;
+        Rl.col(0) = c0;
+        Rl.col(1) = c1;
+        Rl.col(2) = c0.cross(c1);
+        (k == 0 ? R1 : R2) = orthonormalize(Rv * Rl);
+    }
+    return true;
+}
+
+// Least-squares translation for a known rotation from normalized rays.
+Vector3d translation_for(const Matrix3d& R, const std::vector<Vector3d>& X,
+                         const std::vector<Vector2d>& x) {
+    Matrix3d A = Matrix3d::Zero();
+    Vector3d b = Vector3d::Zero();
+    for (std::size_t i = 0; i < X.size(); ++i) {
+        const Vector3d RX = R * X[i];
+        // t_x - x t_z = x (RX)_z - (RX)_x ; t_y - y t_z = y (RX)_z - (RX)_y
+        const Vector3d a1(1, 0, -x[i].x()), a2(0, 1, -x[i].y());
+        const double b1 = x[i].x() * RX.z() - RX.x(), b2 = x[i].y() * RX.z() - RX.y();
+        A += a1 * a1.transpose() + a2 * a2.transpose();
+        b += a1 * b1 + a2 * b2;
+    }
+    return A.ldlt().solve(b);
+}
+
+struct Problem {
+    const CameraModel& cam;
+    std::vector<Vector3d> X;   // object points
+    std::vector<Vector2d> m;   // observations, pixels, OpenCV convention
+    std::vector<Vector2d> xn;  // observations, undistorted normalized
+};
+
+// Residuals (pixels) and their Jacobian w.r.t. (w, t). False if a point is
+// not in front of the camera.
+bool residuals(const Problem& pb, const Matrix3d& R, const Vector3d& t, Eigen::VectorXd& r,
+               Eigen::MatrixXd* J) {
+    const std::size_t n = pb.X.size();
+    r.resize(static_cast<Eigen::Index>(2 * n));
+    if (J)
+        J->resize(static_cast<Eigen::Index>(2 * n), 6);
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vector3d RX = R * pb.X[i];
+        const Vector3d Xc = RX + t;
+        if (!(Xc.z() > 1e-9))
+            return false;
+        const double iz = 1.0 / Xc.z();
+        const double x = Xc.x() * iz, y = Xc.y() * iz;
+        double u, v;
+        pb.cam.project(x, y, u, v);
+        const Eigen::Index row = static_cast<Eigen::Index>(2 * i);
+        r(row) = u - pb.m[i].x();
+        r(row + 1) = v - pb.m[i].y();
+        if (J) {
+            double Jd[4];
+            pb.cam.distort_jacobian(x, y, Jd);
+            Eigen::Matrix<double, 2, 3> dproj;  // d(x, y) / d Xc
+            dproj << iz, 0, -x * iz, 0, iz, -y * iz;
+            Eigen::Matrix2d K;
+            K << pb.cam.fx * Jd[0], pb.cam.fx * Jd[1], pb.cam.fy * Jd[2], pb.cam.fy * Jd[3];
+            const Eigen::Matrix<double, 2, 3> duv = K * dproj;
+            Matrix3d skew;  // d Xc / d w = -[RX]x
+            skew << 0, RX.z(), -RX.y(), -RX.z(), 0, RX.x(), RX.y(), -RX.x(), 0;
+            J->block<2, 3>(row, 0) = duv * skew;
+            J->block<2, 3>(row, 3) = duv;
+        }
+    }
+    return true;
+}
+
+struct Solution {
+    Matrix3d R;
+    Vector3d t;
+    double rms = kInf;
+    int iters = 0;
+    Mat6 JtJ = Mat6::Zero();
+};
+
+double rms_of(const Problem& pb, const Matrix3d& R, const Vector3d& t) {
+    Eigen::VectorXd r;
+    if (!residuals(pb, R, t, r, nullptr))
+        return kInf;
+    return std::sqrt(r.squaredNorm() / static_cast<double>(pb.X.size()));
+}
+
+Solution refine(const Problem& pb, Matrix3d R, Vector3d t, const PoseOptions& opt) {
+    Solution s;
+    Eigen::VectorXd r;
+    Eigen::MatrixXd J;
+    if (!residuals(pb, R, t, r, &J)) {
+        s.R = R;
+        s.t = t;
+        return s;
+    }
+    double cost = r.squaredNorm();
+    double lambda = 1e-3;
+    int it = 0;
+    for (; opt.refine && it < opt.max_iterations; ++it) {
+        const Mat6 H = J.transpose() * J;
+        const Vec6 g = J.transpose() * r;
+        bool accepted = false;
+        while (lambda < 1e12) {
+            Mat6 A = H;
+            for (int k = 0; k < 6; ++k)
+                A(k, k) += lambda * std::max(H(k, k), 1e-12);
+            const Vec6 d = -A.ldlt().solve(g);
+            const Matrix3d R2 = exp_so3(d.head<3>()) * R;
+            const Vector3d t2 = t + d.tail<3>();
+            Eigen::VectorXd r2;
+            if (residuals(pb, R2, t2, r2, nullptr) && r2.squaredNorm() < cost) {
+                const double gain = cost - r2.squaredNorm();
+                R = orthonormalize(R2);
+                t = t2;
+                lambda = std::max(lambda / 10, 1e-12);
+                accepted = true;
+                residuals(pb, R, t, r, &J);
+                const double old = cost;
+                cost = r.squaredNorm();
+                if (gain <= 1e-14 * old || d.norm() < 1e-14 * (1 + t.norm()))
+                    it = opt.max_iterations;  // converged
+                break;
+            }
+            lambda *= 10;
+        }
+        if (!accepted)
+            break;  // no descent left: at the minimum to machine precision
+    }
+    s.R = R;
+    s.t = t;
+    s.rms = std::sqrt(cost / static_cast<double>(pb.X.size()));
+    s.iters = std::min(it, opt.max_iterations);
+    s.JtJ = J.transpose() * J;
+    return s;
+}
+
+// The two IPPE starts for a set of coplanar object points.
+std::vector<std::pair<Matrix3d, Vector3d>> planar_starts(const Problem& pb,
+                                                        const std::vector<int>& idx) {
+    std::vector<std::pair<Matrix3d, Vector3d>> out;
+    // A frame on the points' plane: centroid and principal axes.
+    Vector3d c = Vector3d::Zero();
+    for (int i : idx)
+        c += pb.X[static_cast<std::size_t>(i)];
+    c /= static_cast<double>(idx.size());
+    Matrix3d C = Matrix3d::Zero();
+    for (int i : idx) {
+        const Vector3d d = pb.X[static_cast<std::size_t>(i)] - c;
+        C += d * d.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Matrix3d> es(C);
+    Matrix3d B;  // columns: in-plane e1, e2, normal (ascending eigenvalues)
+    B.col(0) = es.eigenvectors().col(2);
+    B.col(1) = es.eigenvectors().col(1);
+    B.col(2) = B.col(0).cross(B.col(1));
+    std::vector<Vector2d> P, p;
+    std::vector<Vector3d> Xl;
+    for (int i : idx) {
+        const Vector3d l = B.transpose() * (pb.X[static_cast<std::size_t>(i)] - c);
+        P.emplace_back(l.x(), l.y());
+        Xl.emplace_back(l.x(), l.y(), 0);
+        p.push_back(pb.xn[static_cast<std::size_t>(i)]);
+    }
+    Matrix3d R1, R2;
+    if (!ippe_rotations(homography(P, p), R1, R2))
+        return out;
+    for (const Matrix3d& Rl : {R1, R2}) {
+        const Vector3d tl = translation_for(Rl, Xl, p);
+        // Back to the object frame: Xc = Rl B^T (X - c) + tl.
+        const Matrix3d R = Rl * B.transpose();
+        out.emplace_back(R, tl - R * c);
+    }
+    return out;
+}
+
+double rotation_angle(const Matrix3d& A, const Matrix3d& B) {
+    const double c = std::clamp(((A.transpose() * B).trace() - 1) / 2, -1.0, 1.0);
+    return std::acos(c);
+}
+
+void check_finite(double v, const char* what) {
+    if (!std::isfinite(v))
+        throw InvalidArgument(std::string("pose: non-finite ") + what);
+}
+
+}  // namespace
+
+RigidPose RigidPose::inverse() const {
+    const Matrix3d Rm = to_eigen(R);
+    const Vector3d tv(t[0], t[1], t[2]);
+    return to_pose(Rm.transpose(), -(Rm.transpose() * tv));
+}
+
+double PoseResult::ambiguity_ratio() const {
+    if (!alt.valid)
+        return kInf;
+    return best.error > 0 ? alt.error / best.error : kInf;
+}
+
+std::array<Vec3, 4> tag_object_corners(double s) {
+    const double h = s / 2;
+    return {{{-h, h, 0}, {h, h, 0}, {h, -h, 0}, {-h, -h, 0}}};
+}
+
+PoseResult estimate_pose(const std::vector<Vec3>& object, const std::vector<Vec2>& image,
+                         const CameraModel& cam, const PoseOptions& opt,
+                         const std::vector<std::vector<int>>& groups) {
+    cam.validate();
+    if (object.size() != image.size())
+        throw InvalidArgument("pose: object and image point counts differ");
+    if (object.size() < 4)
+        throw InvalidArgument("pose: need at least 4 points, got " + std::to_string(object.size()));
+    if (opt.max_iterations < 0 || !(opt.corner_sigma_px >= 0))
+        throw InvalidArgument("pose: bad options");
+    Problem pb{cam, {}, {}, {}};
+    for (std::size_t i = 0; i < object.size(); ++i) {
+        for (double v : object[i])
+            check_finite(v, "object point");
+        for (double v : image[i])
+            check_finite(v, "image point");
+        const double u = image[i][0] - kApriltagPixelOffset, v = image[i][1] - kApriltagPixelOffset;
+        if (cam.width > 0 && cam.height > 0 &&
+            (image[i][0] < 0 || image[i][1] < 0 || image[i][0] > cam.width ||
+             image[i][1] > cam.height))
+            throw InvalidArgument("pose: image point (" + std::to_string(image[i][0]) + ", " +
+                                  std::to_string(image[i][1]) + ") is outside the " +
+                                  std::to_string(cam.width) + "x" + std::to_string(cam.height) +
+                                  " image");
+        double x, y;
+        if (!cam.unproject(u, v, x, y))
+            throw InvalidArgument("pose: image point outside the camera model's valid field");
+        pb.X.emplace_back(object[i][0], object[i][1], object[i][2]);
+        pb.m.emplace_back(u, v);
+        pb.xn.emplace_back(x, y);
+    }
+
+    // Planar or not: the smallest principal spread of the object points.
+    std::vector<int> all(object.size());
+    for (std::size_t i = 0; i < all.size(); ++i)
+        all[i] = static_cast<int>(i);
+    Vector3d c = Vector3d::Zero();
+    for (const auto& X : pb.X)
+        c += X;
+    c /= static_cast<double>(pb.X.size());
+    Matrix3d C = Matrix3d::Zero();
+    for (const auto& X : pb.X)
+        C += (X - c) * (X - c).transpose();
+    const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Matrix3d>(C).eigenvalues();
+    if (!(ev(1) > 1e-18 * std::max(1.0, ev(2))))
+        throw InvalidArgument("pose: object points are collinear or coincide");
+    const bool planar = ev(0) <= 1e-12 * ev(2);
+
+    std::vector<std::pair<Matrix3d, Vector3d>> starts;
+    if (planar) {
+        starts = planar_starts(pb, all);
+    } else {
+        if (groups.empty())
+            throw InvalidArgument("pose: non-planar object points need planar groups");
+        for (const auto& g : groups) {
+            if (g.size() < 4)
+                continue;
+            for (int i : g)
+                if (i < 0 || static_cast<std::size_t>(i) >= pb.X.size())
+                    throw InvalidArgument("pose: group index out of range");
+            const auto s = planar_starts(pb, g);
+            starts.insert(starts.end(), s.begin(), s.end());
+        }
+    }
+    if (starts.empty())
+        throw InvalidArgument("pose: degenerate image points (no homography)");
+
+    // Refine the starts (best first), keep distinct minima.
+    std::sort(starts.begin(), starts.end(), [&](const auto& a, const auto& b) {
+        return rms_of(pb, a.first, a.second) < rms_of(pb, b.first, b.second);
+    });
+    if (starts.size() > 6)
+        starts.resize(6);
+    std::vector<Solution> sols;
+    for (const auto& s : starts) {
+        Solution r = refine(pb, s.first, s.second, opt);
+        if (!std::isfinite(r.rms))
+            continue;
+        bool dup = false;
+        for (auto& o : sols) {
+            if (rotation_angle(o.R, r.R) < 1e-6 && (o.t - r.t).norm() < 1e-9 * (1 + o.t.norm())) {
+                dup = true;
+                if (r.rms < o.rms)
+                    o = r;
+            }
+        }
+        if (!dup)
+            sols.push_back(r);
+    }
+    if (sols.empty())
+        throw InvalidArgument("pose: no solution in front of the camera");
+    std::sort(sols.begin(), sols.end(),
+              [](const Solution& a, const Solution& b) { return a.rms < b.rms; });
+
+    PoseResult out;
+    out.best = {to_pose(sols[0].R, sols[0].t), sols[0].rms, true};
+    out.iterations = sols[0].iters;
+    if (sols.size() > 1)
+        out.alt = {to_pose(sols[1].R, sols[1].t), sols[1].rms, true};
+    // Covariance sigma^2 (J^T J)^-1, by eigen-decomposition (pseudo-inverse
+    // when a direction is unobservable).
+    Eigen::SelfAdjointEigenSolver<Mat6> es(sols[0].JtJ);
+    Mat6 inv = Mat6::Zero();
+    const double emax = es.eigenvalues().maxCoeff();
+    for (int k = 0; k < 6; ++k) {
+        const double e = es.eigenvalues()(k);
+        if (e > 1e-15 * emax)
+            inv += es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose() / e;
+    }
+    inv *= opt.corner_sigma_px * opt.corner_sigma_px;
+    for (int r = 0; r < 6; ++r)
+        for (int k = 0; k < 6; ++k)
+            out.covariance[static_cast<std::size_t>(6 * r + k)] = inv(r, k);
+    return out;
+}
+
+PoseResult estimate_tag_pose(const std::array<Vec2, 4>& corners, double tag_size,
+                             const CameraModel& cam, const PoseOptions& opt) {
+    if (!(tag_size > 0) || !std::isfinite(tag_size))
+        throw InvalidArgument("pose: tag size must be a positive number of metres, got " +
+                              std::to_string(tag_size));
+    for (const auto& p : corners) {
+        check_finite(p[0], "corner");
+        check_finite(p[1], "corner");
+    }
+    // The quad must be convex with corners in one turning direction, no three
+    // (nearly) collinear, and not tiny.
+    double area2 = 0, min_side = kInf;
+    int sign = 0;
+    for (int i = 0; i < 4; ++i) {
+        const auto& a = corners[static_cast<std::size_t>(i)];
+        const auto& b = corners[static_cast<std::size_t>((i + 1) % 4)];
+        const auto& d = corners[static_cast<std::size_t>((i + 2) % 4)];
+        const double e1x = b[0] - a[0], e1y = b[1] - a[1], e2x = d[0] - b[0], e2y = d[1] - b[1];
+        const double l1 = std::hypot(e1x, e1y), l2 = std::hypot(e2x, e2y);
+        min_side = std::min(min_side, l1);
+        const double cr = e1x * e2y - e1y * e2x;
+        // sin of the turning angle at b: below sin(2 deg) the corners are collinear.
+        if (!(std::abs(cr) > 0.035 * l1 * l2))
+            throw InvalidArgument("pose: tag corners are collinear or coincide");
+        const int sg = cr > 0 ? 1 : -1;
+        if (sign != 0 && sg != sign)
+            throw InvalidArgument("pose: tag corners do not form a convex quadrilateral");
+        sign = sg;
+        area2 += a[0] * b[1] - a[1] * b[0];
+    }
+    if (min_side < 2.0 || std::abs(area2) / 2 < 16.0)
+        throw InvalidArgument("pose: tag is too small in the image (side " +
+                              std::to_string(min_side) + " px) for a pose");
+    const auto obj = tag_object_corners(tag_size);
+    return estimate_pose(std::vector<Vec3>(obj.begin(), obj.end()),
+                         std::vector<Vec2>(corners.begin(), corners.end()), cam, opt);
+}
+
+double reprojection_rms(const RigidPose& pose, const std::vector<Vec3>& object,
+                        const std::vector<Vec2>& image, const CameraModel& cam) {
+    Problem pb{cam, {}, {}, {}};
+    for (std::size_t i = 0; i < object.size() && i < image.size(); ++i) {
+        pb.X.emplace_back(object[i][0], object[i][1], object[i][2]);
+        pb.m.emplace_back(image[i][0] - kApriltagPixelOffset, image[i][1] - kApriltagPixelOffset);
+    }
+    return rms_of(pb, to_eigen(pose.R), Vector3d(pose.t[0], pose.t[1], pose.t[2]));
+}
+
+// ---- Thesis frames ----------------------------------------------------------
+
+namespace {
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+Matrix3d rot_x(double a) { return Eigen::AngleAxisd(a, Vector3d::UnitX()).toRotationMatrix(); }
+Matrix3d rot_y(double a) { return Eigen::AngleAxisd(a, Vector3d::UnitY()).toRotationMatrix(); }
+Matrix3d rot_z(double a) { return Eigen::AngleAxisd(a, Vector3d::UnitZ()).toRotationMatrix(); }
+const Matrix3d kS = Eigen::Vector3d(1, -1, 1).asDiagonal();
+}  // namespace
+
+CameraInTag camera_in_tag(const RigidPose& tag_in_camera) {
+    CameraInTag c;
+    c.pose = tag_in_camera.inverse();
+    const auto& t = tag_in_camera.t;
+    c.thesis_xyz = {t[2], -t[0], -t[1]};
+    // Unity's R = Ry(yaw) Rx(pitch) Rz(roll): R(1,2) = -sin(pitch),
+    // R(1,0) / R(1,1) = tan(roll), R(0,2) / R(2,2) = tan(yaw).
+    const Matrix3d Ru = kS * to_eigen(c.pose.R) * kS;
+    const double pitch_u = std::asin(std::clamp(-Ru(1, 2), -1.0, 1.0));
+    const double roll_u = std::atan2(Ru(1, 0), Ru(1, 1));
+    const double yaw_u = std::atan2(Ru(0, 2), Ru(2, 2));
+    c.pitch_deg = pitch_u / kDeg;
+    c.roll_deg = -roll_u / kDeg;
+    c.yaw_deg = -yaw_u / kDeg;
+    return c;
+}
+
+RigidPose tag_pose_from_unity(double x, double y, double z, double pitch_deg, double yaw_deg,
+                              double roll_deg, double unit_m) {
+    const Matrix3d Ru = rot_y(yaw_deg * kDeg) * rot_x(pitch_deg * kDeg) * rot_z(roll_deg * kDeg);
+    const Matrix3d Rc = kS * Ru * kS;               // camera orientation in the tag frame
+    const Vector3d cpos = kS * Vector3d(x, y, z) * unit_m;  // camera position in the tag frame
+    return to_pose(Rc.transpose(), -(Rc.transpose() * cpos));
+}
+
+}  // namespace zt

@@ -1,0 +1,9 @@
+# Pose: unit tests (synthetic corners, calibration files, bundles, bad input),
+# the thesis's 33 cases, and a randomized comparison with apriltag 3 and
+# OpenCV. Host only (renderer, libapriltag, OpenCV).
+include(GoogleTest)
+add_executable(test_pose_thesis test_pose_thesis.cpp)
+target_link_libraries(test_pose_thesis PRIVATE zt_pose_eval GTest::gtest_main zt_warnings)
+target_compile_definitions(test_pose_thesis PRIVATE
+  ZT_THESIS_CASES="${CMAKE_CURRENT_SOURCE_DIR}/thesis_cases.txt")
+gtest_discover_tests(test_pose_thesis DISCOVERY_TIMEOUT 60)
