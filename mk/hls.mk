@@ -2,7 +2,7 @@
 # tools. `make test` runs the same tests through ctest (label "hls"), so nothing
 # is added to TEST_PREREQS. The Vitis/Vivado flows are `make -C hls ip|bitstream`.
 
-HLS_CSIM_TARGETS := zt_hls_csim zt_hls_regmap_check zt_hls_standin_test
+HLS_CSIM_TARGETS := zt_hls_csim zt_hls_regmap_check zt_hls_standin_test zt_hls_core_cxx14
 
 # Re-configures first: a build tree made before tests/hls/ existed does not know it.
 hls-csim: $(BUILD)/CMakeCache.txt

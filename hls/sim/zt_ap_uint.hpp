@@ -22,7 +22,7 @@ class ap_uint {
     static constexpr uint64_t kMask = W == 64 ? ~uint64_t{0} : (uint64_t{1} << W) - 1;
 
     constexpr ap_uint() : v_(0) {}
-    template <class T, std::enable_if_t<std::is_integral_v<T>, int> = 0>
+    template <class T, std::enable_if_t<std::is_integral<T>::value, int> = 0>
     constexpr ap_uint(T v)  // NOLINT(google-explicit-constructor): as ap_uint
         : v_(static_cast<native_type>(static_cast<uint64_t>(v) & kMask)) {}
     template <int W2>

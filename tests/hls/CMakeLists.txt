@@ -23,6 +23,13 @@ target_include_directories(zt_hls_core PUBLIC ${PROJECT_SOURCE_DIR}/hls)
 target_link_libraries(zt_hls_core PUBLIC zt_shared PRIVATE zt_warnings zt_hls_pragmas)
 target_compile_options(zt_hls_core PRIVATE -O2)
 
+# Vitis HLS synthesizes the core as C++14 (run_hls.tcl): build it that way too,
+# so a C++17-only construct in hls/ breaks the build here, not in synthesis.
+add_library(zt_hls_core_cxx14 OBJECT ${PROJECT_SOURCE_DIR}/hls/zt_core.cpp)
+set_target_properties(zt_hls_core_cxx14 PROPERTIES CXX_STANDARD 14)
+target_include_directories(zt_hls_core_cxx14 PRIVATE ${PROJECT_SOURCE_DIR}/hls)
+target_link_libraries(zt_hls_core_cxx14 PRIVATE zt_shared zt_warnings zt_hls_pragmas)
+
 add_executable(zt_hls_csim zt_core_tb.cpp)
 target_link_libraries(zt_hls_csim PRIVATE zt_hls_core zynqtag zt_render apriltag::apriltag
                       zt_warnings zt_hls_pragmas)
