@@ -156,6 +156,7 @@ foreach {board part name mhz} {snickerdoodle xc7z010clg400-1 zynqtag-snickerdood
     set c [dry_run $bitstream_tcl [list ZT_BOARD $board ZT_CLOCK_MHZ $mhz ZT_IP_DIR $fake_ip \
         ZT_OUT $out] $viv_stubs $viv_preamble]
     check {[lindex $c 0 0] ne "ERROR"} "$board: build_bitstream.tcl runs: [lindex $c 0]"
+    if {$board eq "snickerdoodle"} { set c_board $c }
     set cp [lindex [calls_of $c create_project] 0]
     check {[lsearch -exact $cp $part] >= 0} "$board: project part $part"
     check {[file exists $out/$name.bit]} "$board: writes $name.bit (DT overlays load $name.bit.bin)"
@@ -242,6 +243,42 @@ foreach {dtso name} {zynqtag-snickerdoodle.dtso zynqtag-snickerdoodle
     set dt [read $fh]
     close $fh
     check {[string first "\"$name.bit.bin\"" $dt] >= 0} "$dtso loads $name.bit.bin"
+}
+
+# The device tree describes the core as the block design builds it.
+proc read_text {path} {
+    set fh [open $path]
+    set t [read $fh]
+    close $fh
+    return $t
+}
+proc dt_default {text name} {
+    if {[regexp "#define\\s+$name\\s+(\[^\n\]+)" $text -> v]} { return [string trim $v] }
+    return "(not defined)"
+}
+set core_dtsi [file join $root devicetree include zynqtag-core.dtsi]
+set zynq_dtsi [file join $root devicetree zynq zynqtag-zynq.dtsi]
+if {[file exists $core_dtsi] && [file exists $zynq_dtsi]} {
+    set core [read_text $core_dtsi]
+    set zynq [read_text $zynq_dtsi]
+    set reg [dt_default $core ZT_REG]
+    check {[string tolower $reg] eq "0x43c00000 0x10000"} \
+        "device tree reg ($reg) = the block design's 0x43C00000, 64 KiB"
+    set irq [dt_default $core ZT_INTERRUPTS]
+    check {[string match "GIC_SPI 29 *" $irq]} \
+        "device tree interrupt ($irq) = IRQ_F2P\[0\] = GIC SPI 29"
+    set clk [dt_default $core ZT_CLOCKS]
+    check {$clk eq "&clkc 15"} "device tree clock ($clk) = FCLK_CLK0 (clkc 15)"
+    set rst [dt_default $zynq ZT_RESET_GPIOS]
+    check {$rst eq "&gpio0 54 GPIO_ACTIVE_LOW"} \
+        "device tree reset-gpios ($rst) = EMIO GPIO\[0\] (gpio0 54), active low"
+    set range_ok 0
+    foreach a [calls_of $c_board assign_bd_address] {
+        if {[lsearch -exact $a 0x43C00000] >= 0 && [lsearch -exact $a 64K] >= 0} { set range_ok 1 }
+    }
+    check {$range_ok} "the block design maps the registers as 0x43C00000 + 64K"
+} else {
+    check 0 "devicetree/include/zynqtag-core.dtsi and devicetree/zynq/zynqtag-zynq.dtsi exist"
 }
 
 puts "tcl flow dry run: $failures failure(s)"
