@@ -1,6 +1,9 @@
 # Pose: unit tests (synthetic corners, calibration files, bundles, bad input),
 # the thesis's 33 cases, and a randomized comparison with apriltag 3 and
 # OpenCV. Host only (renderer, libapriltag, OpenCV).
+if(ZT_CROSS_ARMHF)
+  return()
+endif()
 include(GoogleTest)
 add_executable(test_pose_thesis test_pose_thesis.cpp)
 target_link_libraries(test_pose_thesis PRIVATE zt_pose_eval GTest::gtest_main zt_warnings)

@@ -1,4 +1,7 @@
 # zt_render: ground truth vs libapriltag, sampler exactness, CLI. Host only.
+if(ZT_CROSS_ARMHF)
+  return()
+endif()
 add_executable(test_render test_render_truth.cpp test_render_exact.cpp)
 target_link_libraries(test_render PRIVATE zt_apriltag_ref opencv_calib3d GTest::gtest_main
   zt_warnings)
