@@ -1,4 +1,8 @@
 # Detector tests on rendered scenes, compared with ground truth and libapriltag.
+# Host only (OpenCV, GoogleTest); the armhf detector is checked by tests/armhf.
+if(ZT_CROSS_ARMHF)
+  return()
+endif()
 add_library(zt_detect_scene STATIC scene.cpp)
 target_link_libraries(zt_detect_scene PUBLIC ${OpenCV_LIBS} apriltag apriltag-utils PRIVATE zt_warnings)
 target_include_directories(zt_detect_scene SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS} /usr/include/apriltag)

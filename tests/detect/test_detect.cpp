@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
 
@@ -30,12 +32,29 @@ struct AtDet {
     double margin;
 };
 
-std::vector<AtDet> apriltag_detect(const std::string& fam_name, const cv::Mat& img, float decimate = 1) {
-    apriltag_family_t* fam = zt_test::create_family(fam_name);
+// libapriltag's detector, one per family and decimation, kept for the run
+// (its 2-bit decode tables for the large families take seconds to build; for
+// those with over 10000 codes it corrects 1 bit, as its documentation advises).
+apriltag_detector_t* apriltag_for(const std::string& fam_name, float decimate) {
+    struct Entry {
+        std::string fam;
+        float decimate;
+        apriltag_detector_t* td;
+    };
+    static std::vector<Entry> cache;
+    for (const Entry& e : cache)
+        if (e.fam == fam_name && e.decimate == decimate) return e.td;
+    apriltag_family_t* fam = zt_test::create_family(fam_name);  // kept: the detector refers to it
     apriltag_detector_t* td = apriltag_detector_create();
-    apriltag_detector_add_family_bits(td, fam, 2);
+    apriltag_detector_add_family_bits(td, fam, fam->ncodes > 10000 ? 1 : 2);
     td->quad_decimate = decimate;
     td->nthreads = 1;
+    cache.push_back({fam_name, decimate, td});
+    return td;
+}
+
+std::vector<AtDet> apriltag_detect(const std::string& fam_name, const cv::Mat& img, float decimate = 1) {
+    apriltag_detector_t* td = apriltag_for(fam_name, decimate);
     image_u8_t im = {img.cols, img.rows, static_cast<int32_t>(img.step), img.data};
     zarray_t* dets = apriltag_detector_detect(td, &im);
     std::vector<AtDet> out;
@@ -52,8 +71,6 @@ std::vector<AtDet> apriltag_detect(const std::string& fam_name, const cv::Mat& i
         out.push_back(a);
     }
     apriltag_detections_destroy(dets);
-    apriltag_detector_destroy(td);
-    zt_test::destroy_family(fam_name, fam);
     return out;
 }
 
@@ -93,4 +110,283 @@ TEST(Detect, SingleTagCornersAndApriltagAgreement) {
     const double err_at = corner_err(at[0].c, t.corners);
     std::printf("apriltag corner error %.4f px, zynqtag vs apriltag %.4f px\n", err_at, corner_err(d[0].corners, atc));
     EXPECT_LT(corner_err(d[0].corners, atc), 0.5);
+}
+
+namespace {
+
+struct SweepResult {
+    int scenes = 0, found = 0, found_at = 0, wrong = 0;
+    double max_err = 0, max_err_at = 0, max_vs_at = 0;
+};
+
+// One tag per scene; reports both detectors' rates and errors.
+SweepResult sweep(const std::string& fam, const std::vector<double>& sides, const std::vector<double>& rots,
+                  const std::vector<double>& tilts, const zt_test::SceneOptions& base, bool verbose) {
+    SweepResult r;
+    zt::Detector det({fam});
+    apriltag_family_t* af = zt_test::create_family(fam);
+    const int ncodes = static_cast<int>(af->ncodes);
+    zt_test::destroy_family(fam, af);
+    int n = 0;
+    for (double side : sides)
+        for (double rot : rots)
+            for (double tilt : tilts) {
+                zt_test::SceneOptions o = base;
+                o.seed = static_cast<unsigned>(++n);
+                TagPlacement t;
+                t.family = fam;
+                t.id = (n * 37) % ncodes;
+                t.corners = zt_test::place(320 + 0.37 * n, 240 - 0.21 * n, side, rot, tilt, 0.4 * n);
+                const cv::Mat img = zt_test::render({t}, o);
+                const auto& d = det.detect(view(img));
+                r.scenes++;
+                const zt::Detection* hit = find(d, fam, t.id);
+                r.wrong += static_cast<int>(d.size()) - (hit ? 1 : 0);
+                const auto at = apriltag_detect(fam, img);
+                const AtDet* ah = nullptr;
+                for (const AtDet& a : at)
+                    if (a.id == t.id) ah = &a;
+                if (ah) {
+                    r.found_at++;
+                    r.max_err_at = std::max(r.max_err_at, corner_err(ah->c, t.corners));
+                }
+                if (hit) {
+                    r.found++;
+                    r.max_err = std::max(r.max_err, corner_err(hit->corners, t.corners));
+                    if (ah) {
+                        Corners ac;
+                        for (int k = 0; k < 4; k++) ac[k] = {ah->c[k][0], ah->c[k][1]};
+                        r.max_vs_at = std::max(r.max_vs_at, corner_err(hit->corners, ac));
+                    }
+                }
+                if (!hit && std::getenv("ZT_TEST_DUMP"))  // pictures of misses, for looking at
+                    cv::imwrite(std::string(std::getenv("ZT_TEST_DUMP")) + "/miss-" + fam + "-" +
+                                    std::to_string(n) + ".png",
+                                img);
+                if (verbose && (!hit || d.size() != 1))
+                    std::printf("  %s id %d side %.0f rot %.2f tilt %.2f: zynqtag %s (%zu dets), apriltag %s\n",
+                                fam.c_str(), t.id, side, rot, tilt, hit ? "found" : "MISSED", d.size(),
+                                ah ? "found" : "missed");
+            }
+    // agreement with libapriltag on every tag both found (its own corners are
+    // off by up to ~0.3 px on these renders; zynqtag's by under 0.1)
+    EXPECT_LT(r.max_vs_at, 0.5) << fam;
+    std::printf("%-18s scenes %3d  zynqtag found %3d (max corner err %.3f px)  apriltag found %3d (max err %.3f px)  "
+                "max |zynqtag - apriltag| %.3f px  wrong %d\n",
+                fam.c_str(), r.scenes, r.found, r.max_err, r.found_at, r.max_err_at, r.max_vs_at, r.wrong);
+    return r;
+}
+
+}  // namespace
+
+class Families : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Families, CleanRendersAllFoundWithSubPixelCorners) {
+    zt_test::SceneOptions o;
+    const SweepResult r = sweep(GetParam(), {40, 90}, {0, 0.8, 2.0, 3.5}, {0, 0.6}, o, true);
+    EXPECT_EQ(r.found, r.scenes);
+    EXPECT_EQ(r.wrong, 0);
+    EXPECT_LT(r.max_err, 0.1);
+}
+
+INSTANTIATE_TEST_SUITE_P(All, Families,
+                         ::testing::Values("tag36h11", "tag36h10", "tag25h9", "tag16h5", "tagCircle21h7",
+                                           "tagCircle49h12", "tagStandard41h12", "tagStandard52h13",
+                                           "tagCustom48h12"));
+
+TEST(Detect, SmallTagsDownTo15Pixels) {
+    zt_test::SceneOptions o;
+    const SweepResult r = sweep("tag36h11", {15, 18, 22, 28}, {0, 0.4, 1.1, 2.6}, {0, 0.5}, o, true);
+    EXPECT_EQ(r.found, r.scenes);
+    EXPECT_EQ(r.wrong, 0);
+}
+
+TEST(Detect, PerspectiveUpTo60Degrees) {
+    zt_test::SceneOptions o;
+    const SweepResult r = sweep("tag36h11", {50, 100}, {0, 0.7, 1.9, 4.0}, {0.8, 0.95, 1.05}, o, true);
+    EXPECT_EQ(r.found, r.scenes);
+    EXPECT_EQ(r.wrong, 0);
+    EXPECT_LT(r.max_err, 0.1);
+}
+
+TEST(Detect, NoiseAndBlur) {
+    zt_test::SceneOptions o;
+    o.noise_sigma = 8;
+    o.background = -1;
+    SweepResult r = sweep("tag36h11", {24, 40, 80}, {0, 0.9, 2.3}, {0, 0.7}, o, true);
+    EXPECT_EQ(r.found, r.scenes);
+    EXPECT_EQ(r.wrong, 0);
+    o.noise_sigma = 3;
+    o.blur_sigma = 1.2;
+    r = sweep("tag36h11", {32, 48, 80}, {0, 0.9, 2.3}, {0, 0.7}, o, true);
+    EXPECT_EQ(r.found, r.scenes);
+    EXPECT_EQ(r.wrong, 0);
+}
+
+TEST(Detect, NoFalsePositivesOnTagFreeImages) {
+    // every family at the defaults (2 corrected bits), except tag16h5: its
+    // codes are only 5 bits apart, so correcting 2 finds tags in noise (as in
+    // apriltag 3, whose documentation advises 0 for it); it runs with 0
+    std::vector<std::string> fams;
+    for (const std::string& f : zt::family_names())
+        if (f != "tag16h5") fams.push_back(f);
+    zt::Detector det(fams);
+    zt::DetectorParams p16;
+    p16.max_hamming = 0;
+    zt::Detector det16({"tag16h5"}, p16);
+    int total = 0, at_total = 0;
+    for (unsigned seed = 1; seed <= 12; seed++) {
+        zt_test::SceneOptions o;
+        o.seed = seed;
+        cv::Mat img;
+        if (seed % 3 == 0) {
+            img = cv::Mat(480, 640, CV_8UC1);
+            cv::randu(img, 0, 256);  // white noise
+        } else if (seed % 3 == 1) {
+            o.background = -1;  // smooth texture with noise
+            o.noise_sigma = 6;
+            img = zt_test::render({}, o);
+        } else {
+            img = zt_test::render_clutter(o);  // squares, checkered squares, lines
+        }
+        const auto& d = det.detect(view(img));
+        for (const zt::Detection& x : d)
+            std::printf("  false positive on image %u: %s id %d hamming %d margin %.1f\n", seed, x.family, x.id,
+                        x.hamming, x.margin);
+        total += static_cast<int>(d.size());
+        const auto& d16 = det16.detect(view(img));
+        for (const zt::Detection& x : d16)
+            std::printf("  false positive on image %u: %s id %d margin %.1f\n", seed, x.family, x.id, x.margin);
+        total += static_cast<int>(d16.size());
+        at_total += static_cast<int>(apriltag_detect("tag36h11", img).size());
+    }
+    std::printf("tag-free images: zynqtag %d detections (all families), libapriltag tag36h11 %d\n", total, at_total);
+    EXPECT_EQ(total, 0);
+}
+
+TEST(Detect, SeveralTagsAndFamiliesInOneScene) {
+    zt_test::SceneOptions o;
+    o.background = -1;
+    std::vector<TagPlacement> tags;
+    const char* fams[] = {"tag36h11", "tag25h9", "tagStandard41h12", "tagCircle21h7", "tag36h11", "tag16h5"};
+    for (int i = 0; i < 6; i++) {
+        TagPlacement t;
+        t.family = fams[i];
+        t.id = 3 + i * 5;
+        t.corners = zt_test::place(110 + (i % 3) * 210, 130 + (i / 3) * 220, 60 + 10 * i, 0.5 * i, 0.3 * (i % 2), i);
+        tags.push_back(t);
+    }
+    const cv::Mat img = zt_test::render(tags, o);
+    zt::Detector det({"tag36h11", "tag25h9", "tagStandard41h12", "tagCircle21h7", "tag16h5"});
+    const auto& d = det.detect(view(img));
+    EXPECT_EQ(d.size(), tags.size());
+    for (const TagPlacement& t : tags) {
+        const zt::Detection* hit = find(d, t.family, t.id);
+        ASSERT_NE(hit, nullptr) << t.family << " " << t.id;
+        EXPECT_LT(corner_err(hit->corners, t.corners), 0.1) << t.family << " " << t.id;
+    }
+}
+
+TEST(Detect, WorkerPoolGivesTheSameDetections) {
+    zt_test::SceneOptions o;
+    o.background = -1;
+    o.noise_sigma = 4;
+    std::vector<TagPlacement> tags;
+    for (int i = 0; i < 8; i++) {
+        TagPlacement t;
+        t.id = 100 + i;
+        t.corners = zt_test::place(80 + (i % 4) * 160, 120 + (i / 4) * 240, 30 + 12 * i, 0.7 * i, 0.4, i);
+        tags.push_back(t);
+    }
+    const cv::Mat img = zt_test::render(tags, o);
+    zt::Detector one({"tag36h11"});
+    const std::vector<zt::Detection> ref = one.detect(view(img));
+    EXPECT_EQ(ref.size(), tags.size());
+    for (int threads : {2, 3, 4}) {
+        zt::DetectorParams p;
+        p.threads = threads;
+        zt::Detector many({"tag36h11"}, p);
+        for (int rep = 0; rep < 3; rep++) {
+            const auto& d = many.detect(view(img));
+            ASSERT_EQ(d.size(), ref.size()) << threads;
+            for (size_t i = 0; i < d.size(); i++) {
+                EXPECT_EQ(d[i].id, ref[i].id);
+                EXPECT_EQ(d[i].hamming, ref[i].hamming);
+                EXPECT_EQ(d[i].margin, ref[i].margin);
+                for (int k = 0; k < 4; k++) {
+                    EXPECT_EQ(d[i].corners[k][0], ref[i].corners[k][0]);
+                    EXPECT_EQ(d[i].corners[k][1], ref[i].corners[k][1]);
+                }
+            }
+        }
+        EXPECT_EQ(many.stats().edges, one.stats().edges);
+        EXPECT_EQ(many.stats().quads, one.stats().quads);
+    }
+}
+
+TEST(Detect, PrecomputedPlanesGiveTheSameAsOwnPlanes) {
+    zt_test::SceneOptions o;
+    TagPlacement t;
+    t.id = 42;
+    t.corners = zt_test::place(200, 200, 70, 1.0, 0.5, 0.3);
+    const cv::Mat img = zt_test::render({t}, o);
+    zt::PlaneSet ps;
+    ps.resize(img.cols, img.rows);
+    zt::planes_reference(view(img), zt::blur_coefs_for_sigma(0.8), ps.out());
+    zt::Detector a({"tag36h11"}), b({"tag36h11"});
+    const std::vector<zt::Detection> da = a.detect(view(img));
+    const auto& db = b.detect(view(img), ps.in());
+    ASSERT_EQ(da.size(), 1u);
+    ASSERT_EQ(db.size(), 1u);
+    EXPECT_EQ(da[0].id, db[0].id);
+    EXPECT_EQ(da[0].corners[0][0], db[0].corners[0][0]);
+    // decoding from the blurred plane when there is no gray frame
+    zt::PlanesIn only = ps.in();
+    const auto& dc = b.detect(zt::GrayView{}, only);
+    ASSERT_EQ(dc.size(), 1u);
+    EXPECT_EQ(dc[0].id, 42);
+}
+
+TEST(Detect, BadInputIsAClearError) {
+    EXPECT_THROW(zt::Detector({"tag99h1"}), zt::InvalidArgument);
+    EXPECT_THROW(zt::Detector(std::vector<std::string>{}), zt::InvalidArgument);
+    zt::DetectorParams p;
+    p.max_hamming = 7;
+    EXPECT_THROW(zt::Detector({"tag36h11"}, p), zt::InvalidArgument);
+    p = {};
+    p.threads = 0;
+    EXPECT_THROW(zt::Detector({"tag36h11"}, p), zt::InvalidArgument);
+    zt::Detector det({"tag36h11"});
+    std::vector<uint8_t> small(8 * 8);
+    EXPECT_THROW(det.detect(zt::GrayView{small.data(), 8, 8, 8}), zt::InvalidArgument);
+    zt::PlaneSet ps;
+    ps.resize(64, 64);
+    zt::PlanesIn in = ps.in();
+    in.theta = {};
+    EXPECT_THROW(det.detect(zt::GrayView{}, in), zt::InvalidArgument);
+    in = ps.in();
+    in.blur = {};
+    EXPECT_THROW(det.detect(zt::GrayView{}, in), zt::InvalidArgument);
+    EXPECT_TRUE(det.debug_image("edges").empty());  // not in debug mode
+}
+
+TEST(Detect, DebugImagesShowEachStage) {
+    zt::DetectorParams p;
+    p.debug = true;
+    zt::Detector det({"tag36h11"}, p);
+    zt_test::SceneOptions o;
+    TagPlacement t;
+    t.corners = zt_test::place(320, 240, 80, 0.2);
+    const cv::Mat img = zt_test::render({t}, o);
+    ASSERT_EQ(det.detect(view(img)).size(), 1u);
+    for (const char* st : {"edges", "clusters", "segments", "quads"}) {
+        const zt::GrayView v = det.debug_image(st);
+        ASSERT_FALSE(v.empty()) << st;
+        int lit = 0;
+        for (int y = 0; y < v.height; y++)
+            for (int x = 0; x < v.width; x++) lit += v.at(x, y) > 100;
+        EXPECT_GT(lit, 100) << st;
+    }
+    EXPECT_GT(det.stats().edges, 0);
+    EXPECT_GE(det.stats().quads, 1);
 }

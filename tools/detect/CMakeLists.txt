@@ -7,4 +7,5 @@ add_executable(zynqtag-detect main.cpp)
 target_link_libraries(zynqtag-detect PRIVATE zynqtag zt_warnings ${OpenCV_LIBS})
 target_include_directories(zynqtag-detect PRIVATE ${OpenCV_INCLUDE_DIRS})
 # the detect mode of zynqtag-bench compares with libapriltag
-target_link_libraries(zynqtag-bench PRIVATE apriltag)
+target_link_libraries(zynqtag-bench PRIVATE apriltag zt_render)
+target_include_directories(zynqtag-bench SYSTEM PRIVATE /usr/include/apriltag)

@@ -52,10 +52,14 @@ struct DetectorParams {
     int edge_weight_scale = 100;
 
     // Cluster merge bounds: spread(ab) <= min(spread(a), spread(b)) + K / size(ab).
-    // theta_thresh: original thetaThresh = 100 rad, binary angle 100 * 65536 /
-    // (2 pi) = 1043038. mag_thresh: original magThresh = 1200 on the squared
-    // [0,1] gradient; in squared Q9.4 units 1200 * (255 * 16)^2 = 19975680000.
-    long long theta_thresh = 1043038;
+    // theta_thresh: the original thetaThresh is 100 rad (binary 1043038);
+    // zynqtag uses 30 rad = 312924: with 100, clusters of tags 15-18 pixels
+    // wide merge across the thin white ring and their corners and the quad is
+    // lost (tests/detect SmallTags: 26 of 32 found with 100, all with 30, no
+    // loss on large tags). mag_thresh: original magThresh = 1200 on the
+    // squared [0,1] gradient; in squared Q9.4 units 1200 * (255 * 16)^2 =
+    // 19975680000.
+    long long theta_thresh = 312924;
     long long mag_thresh = 19975680000LL;
 
     // Clusters with fewer pixels are not fitted (original minimumSegmentSize 4);

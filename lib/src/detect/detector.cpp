@@ -96,6 +96,7 @@ struct Detector::Impl {
     bool need_pol[2] = {false, false};  // [light_inside]
     detail::WorkerPool pool;
     std::vector<CpuPlanes> cpu;  // one per worker
+    int planes_w = 0, planes_h = 0;
     zt_blur_coefs coefs{};
 
     // frame-size state
@@ -213,6 +214,13 @@ struct Detector::Impl {
         planes.resize(gray.width, gray.height);
         const PlanesOut out = planes.out();
         check_planes_args(gray, out);
+        if (gray.width != planes_w || gray.height != planes_h) {
+            // every worker's CpuPlanes sizes its scratch lines now, whichever
+            // tasks it takes later, so later frames of this size allocate nothing
+            for (CpuPlanes& c : cpu) c.compute_rows(gray, coefs, out, 0, 1);
+            planes_w = gray.width;
+            planes_h = gray.height;
+        }
         if (pool.threads() == 1) {
             cpu[0].compute_rows(gray, coefs, out, 0, gray.height);
             return;

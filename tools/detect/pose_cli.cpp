@@ -1,0 +1,287 @@
+#include "pose_cli.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <opencv2/imgproc.hpp>
+
+#include <zynqtag/error.hpp>
+
+namespace zt::cli {
+namespace {
+
+std::string num(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.9g", v);
+    return b;
+}
+
+template <std::size_t N>
+std::string arr(const std::array<double, N>& a) {
+    std::string o = "[";
+    for (std::size_t i = 0; i < N; ++i)
+        o += (i ? ", " : "") + num(a[i]);
+    return o + "]";
+}
+
+std::string esc(const std::string& s) {
+    std::string o;
+    for (char c : s) {
+        if (c == '"' || c == '\\')
+            o += '\\';
+        o += static_cast<unsigned char>(c) < 0x20 ? ' ' : c;
+    }
+    return o;
+}
+
+std::string pose_json(const PoseResult& p) {
+    std::string o = "{\"R\": " + arr(p.best.pose.R) + ", \"t\": " + arr(p.best.pose.t) +
+                    ", \"error\": " + num(p.best.error) + ", \"alt\": ";
+    if (p.alt.valid)
+        o += "{\"R\": " + arr(p.alt.pose.R) + ", \"t\": " + arr(p.alt.pose.t) +
+             ", \"error\": " + num(p.alt.error) + "}";
+    else
+        o += "null";
+    std::array<double, 6> sd;
+    for (int k = 0; k < 6; ++k)
+        sd[static_cast<std::size_t>(k)] = std::sqrt(std::max(0.0, p.covariance[static_cast<std::size_t>(7 * k)]));
+    const CameraInTag c = camera_in_tag(p.best.pose);
+    o += ", \"std\": " + arr(sd) + ", \"camera\": {\"R\": " + arr(c.pose.R) +
+         ", \"t\": " + arr(c.pose.t) + ", \"pitch\": " + num(c.pitch_deg) +
+         ", \"roll\": " + num(c.roll_deg) + ", \"yaw\": " + num(c.yaw_deg) + "}}";
+    return o;
+}
+
+double parse_size(const std::string& v) {
+    char* end = nullptr;
+    const double d = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || !(d > 0) || !std::isfinite(d))
+        throw InvalidArgument("--tag-size: '" + v + "' is not a positive size in metres");
+    return d;
+}
+
+}  // namespace
+
+const char* PoseCli::usage() {
+    return "Pose (tag in the camera frame, apriltag 3's convention; docs/pose.md):\n"
+           "  --tag-size M        tag size in metres across the border; ID=M or FAMILY:ID=M for\n"
+           "                      one id (repeatable)\n"
+           "  --camera fx,fy,cx,cy[,k1,k2,p1,p2[,k3]]  intrinsics and distortion (OpenCV's\n"
+           "                      pixel convention: centre of the top-left pixel is (0,0))\n"
+           "  --calib FILE        OpenCV calibration YAML/XML (camera_matrix, distortion_coefficients)\n"
+           "  --bundle FILE       tag bundle layout (FAMILY ID SIZE X Y Z [RX RY RZ] per line):\n"
+           "                      one pose of the bundle from all of its tags seen\n"
+           "  with --draw, the pose axes are drawn (x red, y green, z blue)\n";
+}
+
+bool PoseCli::parse_option(int argc, char** argv, int& i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+        if (i + 1 >= argc)
+            throw InvalidArgument(a + " needs a value");
+        return argv[++i];
+    };
+    if (a == "--tag-size") {
+        const std::string v = value();
+        const std::size_t eq = v.find('=');
+        if (eq == std::string::npos) {
+            default_size_ = parse_size(v);
+            return true;
+        }
+        const std::string key = v.substr(0, eq);
+        const double s = parse_size(v.substr(eq + 1));
+        const std::size_t colon = key.find(':');
+        const std::string id_s = colon == std::string::npos ? key : key.substr(colon + 1);
+        char* end = nullptr;
+        const long id = std::strtol(id_s.c_str(), &end, 10);
+        if (id_s.empty() || *end != '\0' || id < 0)
+            throw InvalidArgument("--tag-size '" + v + "': expected M, ID=M or FAMILY:ID=M");
+        if (colon == std::string::npos)
+            id_size_[static_cast<int>(id)] = s;
+        else
+            family_id_size_[{key.substr(0, colon), static_cast<int>(id)}] = s;
+        return true;
+    }
+    if (a == "--camera") {
+        camera_spec_ = value();
+        return true;
+    }
+    if (a == "--calib") {
+        calib_path_ = value();
+        return true;
+    }
+    if (a == "--bundle") {
+        bundle_path_ = value();
+        return true;
+    }
+    return false;
+}
+
+void PoseCli::finish() {
+    if (!camera_spec_.empty() && !calib_path_.empty())
+        throw InvalidArgument("--camera and --calib both given: use one");
+    if (!camera_spec_.empty()) {
+        cam_ = CameraModel::parse(camera_spec_);
+        have_camera_ = true;
+    } else if (!calib_path_.empty()) {
+        cam_ = read_opencv_calibration(calib_path_);
+        have_camera_ = true;
+    }
+    if (!bundle_path_.empty()) {
+        bundle_ = read_bundle(bundle_path_);
+        have_bundle_ = true;
+    }
+    const bool sizes = default_size_ > 0 || !id_size_.empty() || !family_id_size_.empty();
+    if ((sizes || have_bundle_) && !have_camera_)
+        throw InvalidArgument("--tag-size/--bundle need the camera: --camera or --calib");
+    if (have_camera_ && !sizes && !have_bundle_)
+        throw InvalidArgument("--camera/--calib need --tag-size (or --bundle) for poses");
+}
+
+double PoseCli::size_for(const Detection& d) const {
+    const auto fi = family_id_size_.find({d.family, d.id});
+    if (fi != family_id_size_.end())
+        return fi->second;
+    const auto ii = id_size_.find(d.id);
+    if (ii != id_size_.end())
+        return ii->second;
+    if (have_bundle_)
+        if (const BundleTag* t = bundle_.find(d.family, d.id))
+            return t->size;
+    return default_size_;
+}
+
+CameraModel PoseCli::camera_for(int width, int height) const {
+    CameraModel c = cam_;
+    if (c.width > 0 && c.height > 0 && (c.width != width || c.height != height))
+        throw InvalidArgument("the calibration is for " + std::to_string(c.width) + "x" +
+                              std::to_string(c.height) + " images, this one is " +
+                              std::to_string(width) + "x" + std::to_string(height));
+    c.width = width;
+    c.height = height;
+    return c;
+}
+
+bool PoseCli::pose_of(const Detection& d, int width, int height, PoseResult& out,
+                      std::string& why) const {
+    const double s = size_for(d);
+    if (!(s > 0)) {
+        why = "no size for this id (--tag-size)";
+        return false;
+    }
+    std::array<Vec2, 4> c;
+    for (int k = 0; k < 4; ++k)
+        c[static_cast<std::size_t>(k)] = {d.corners[k][0], d.corners[k][1]};
+    try {
+        out = estimate_tag_pose(c, s, camera_for(width, height));
+    } catch (const InvalidArgument& e) {
+        why = e.what();
+        return false;
+    }
+    return true;
+}
+
+std::string PoseCli::json(const Detection& d, int width, int height) const {
+    if (!have_camera_)
+        return "";
+    PoseResult p;
+    std::string why;
+    if (!pose_of(d, width, height, p, why))
+        return ", \"pose\": null, \"pose_failure\": \"" + esc(why) + "\"";
+    return ", \"pose\": " + pose_json(p);
+}
+
+std::string PoseCli::frame_json(const std::vector<Detection>& dets, int width, int height) const {
+    if (!have_bundle_)
+        return "";
+    std::vector<BundleObservation> seen;
+    for (const auto& d : dets) {
+        BundleObservation o;
+        o.family = d.family;
+        o.id = d.id;
+        for (int k = 0; k < 4; ++k)
+            o.corners[static_cast<std::size_t>(k)] = {d.corners[k][0], d.corners[k][1]};
+        seen.push_back(o);
+    }
+    int used = 0;
+    try {
+        const PoseResult p = estimate_bundle_pose(bundle_, seen, camera_for(width, height), {}, &used);
+        return ", \"bundle\": {\"tags_used\": " + std::to_string(used) + ", \"pose\": " +
+               pose_json(p) + "}";
+    } catch (const InvalidArgument& e) {
+        return ", \"bundle\": {\"tags_used\": " + std::to_string(used) +
+               ", \"pose\": null, \"pose_failure\": \"" + esc(e.what()) + "\"}";
+    }
+}
+
+std::string PoseCli::text(const Detection& d, int width, int height) const {
+    if (!have_camera_)
+        return "";
+    PoseResult p;
+    std::string why;
+    if (!pose_of(d, width, height, p, why))
+        return "    pose: none (" + why + ")\n";
+    const CameraInTag c = camera_in_tag(p.best.pose);
+    char b[256];
+    std::snprintf(b, sizeof b,
+                  "    pose: t = (%.4f, %.4f, %.4f) m, error %.3f px, alt error %s; camera pitch "
+                  "%.2f roll %.2f yaw %.2f deg\n",
+                  p.best.pose.t[0], p.best.pose.t[1], p.best.pose.t[2], p.best.error,
+                  p.alt.valid ? num(p.alt.error).c_str() : "none", c.pitch_deg, c.roll_deg,
+                  c.yaw_deg);
+    return b;
+}
+
+void PoseCli::draw(cv::Mat& bgr, const std::vector<Detection>& dets) const {
+    if (!have_camera_)
+        return;
+    const CameraModel cam = camera_for(bgr.cols, bgr.rows);
+    const int sh = 4;
+    auto axes = [&](const RigidPose& P, double len) {
+        auto proj = [&](double x, double y, double z, cv::Point& out) {
+            const double X = P.R[0] * x + P.R[1] * y + P.R[2] * z + P.t[0];
+            const double Y = P.R[3] * x + P.R[4] * y + P.R[5] * z + P.t[1];
+            const double Z = P.R[6] * x + P.R[7] * y + P.R[8] * z + P.t[2];
+            if (!(Z > 1e-6))
+                return false;
+            double u, v;
+            cam.project(X / Z, Y / Z, u, v);
+            if (!std::isfinite(u) || !std::isfinite(v) || std::abs(u) > 1e5 || std::abs(v) > 1e5)
+                return false;
+            out = cv::Point(static_cast<int>(u * (1 << sh)), static_cast<int>(v * (1 << sh)));
+            return true;
+        };
+        cv::Point o, e;
+        if (!proj(0, 0, 0, o))
+            return;
+        const cv::Scalar col[3] = {{0, 0, 255}, {0, 255, 0}, {255, 0, 0}};
+        for (int k = 0; k < 3; ++k)
+            if (proj(k == 0 ? len : 0, k == 1 ? len : 0, k == 2 ? len : 0, e))
+                cv::line(bgr, o, e, col[k], 2, cv::LINE_AA, sh);
+    };
+    std::vector<BundleObservation> seen;
+    for (const auto& d : dets) {
+        PoseResult p;
+        std::string why;
+        if (pose_of(d, bgr.cols, bgr.rows, p, why))
+            axes(p.best.pose, size_for(d) / 2);
+        BundleObservation o;
+        o.family = d.family;
+        o.id = d.id;
+        for (int k = 0; k < 4; ++k)
+            o.corners[static_cast<std::size_t>(k)] = {d.corners[k][0], d.corners[k][1]};
+        seen.push_back(o);
+    }
+    if (have_bundle_) {
+        try {
+            const PoseResult p = estimate_bundle_pose(bundle_, seen, cam);
+            double len = 0;
+            for (const auto& t : bundle_.tags)
+                len = std::max(len, t.size);
+            axes(p.best.pose, len);
+        } catch (const InvalidArgument&) {
+        }
+    }
+}
+
+}  // namespace zt::cli
