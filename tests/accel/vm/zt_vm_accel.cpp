@@ -20,10 +20,12 @@
 #include <linux/videodev2.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <new>
 #include <random>
 #include <string>
 #include <vector>
@@ -32,6 +34,52 @@
 #include <zynqtag/camera_source.hpp>
 #include <zynqtag/dmabuf.hpp>
 #include <zynqtag/error.hpp>
+
+// Counts heap allocations, to check that steady-state frames make none.
+static std::atomic<long> g_news{0};
+void* operator new(std::size_t n) {
+    g_news.fetch_add(1, std::memory_order_relaxed);
+    if (void* p = std::malloc(n ? n : 1))
+        return p;
+    throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+    return operator new(n);
+}
+void* operator new(std::size_t n, std::align_val_t a) {
+    g_news.fetch_add(1, std::memory_order_relaxed);
+    void* p = nullptr;
+    if (posix_memalign(&p, static_cast<std::size_t>(a), n ? n : 1) != 0)
+        throw std::bad_alloc();
+    return p;
+}
+void* operator new[](std::size_t n, std::align_val_t a) {
+    return operator new(n, a);
+}
+void operator delete(void* p) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p) noexcept {
+    std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+    std::free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+    std::free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+    std::free(p);
+}
 
 namespace {
 
@@ -389,6 +437,55 @@ void check_vivid(uint32_t fourcc, const char* fname) {
     }
 }
 
+// Steady state on the device: sync, pipelined, and dmabuf input from the
+// camera make no heap allocation after the first frame.
+void check_no_alloc() {
+    try {
+        zt::CaptureConfig cc;
+        cc.device = env("ZT_VIVID");
+        cc.fourcc = V4L2_PIX_FMT_GREY;
+        cc.timeout_ms = 5000;
+        zt::CaptureSource cam(cc);
+        zt::AccelConfig c = config(zt::BackendKind::V4l2, 640, 480);
+        c.in_stride = cam.luma_stride();
+        auto acc = zt::Accelerator::open(c);
+        auto frame = test_frame(640, 480, 21);
+        zt::PlaneSet out;
+        out.resize(640, 480);
+        cam.start();
+        auto one_camera_frame = [&] {
+            auto f = cam.dequeue(5000);
+            if (!f)
+                throw zt::Timeout("camera: no frame");
+            cam.queue_into(*acc, *f, 0);
+            if (auto o = acc->dequeue(-1))
+                o->release();
+            cam.requeue(*f);
+        };
+        // Warm-up: every path once.
+        acc->process(frame.view(), out.out());
+        one_camera_frame();
+        const long before = g_news.load();
+        for (int i = 0; i < 5; ++i)
+            acc->process(frame.view(), out.out());
+        int sent = 0, got = 0;
+        while (got < 10) {
+            while (sent < 10 && acc->free_slots() > 0)
+                acc->queue(frame.view(), static_cast<uint64_t>(sent++));
+            if (auto o = acc->dequeue(-1))
+                ++got;
+        }
+        for (int i = 0; i < 5; ++i)
+            one_camera_frame();
+        const long allocs = g_news.load() - before;
+        cam.stop();
+        check(allocs == 0, "v4l2_no_heap_allocation_steady_state",
+              std::to_string(allocs) + " allocations over 5 sync + 10 pipelined + 5 camera frames");
+    } catch (const std::exception& e) {
+        check(false, "v4l2_no_heap_allocation_steady_state", e.what());
+    }
+}
+
 bool write_sysfs(const std::string& path, const std::string& value);
 
 // The model's fault knobs: a job that never finishes comes back (by the
@@ -630,6 +727,7 @@ int mode_all() {
     check_vivid(V4L2_PIX_FMT_GREY, "GREY");
     check_vivid(V4L2_PIX_FMT_NV12, "NV12");
     check_vivid(V4L2_PIX_FMT_YUYV, "YUYV");
+    check_no_alloc();
     check_vgem();
     check_dma_heaps();
     check_faults();
