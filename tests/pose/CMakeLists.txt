@@ -10,3 +10,9 @@ target_link_libraries(test_pose_thesis PRIVATE zt_pose_eval GTest::gtest_main zt
 target_compile_definitions(test_pose_thesis PRIVATE
   ZT_THESIS_CASES="${CMAKE_CURRENT_SOURCE_DIR}/thesis_cases.txt")
 gtest_discover_tests(test_pose_thesis DISCOVERY_TIMEOUT 60)
+
+add_executable(test_pose_unit test_pose_unit.cpp)
+target_link_libraries(test_pose_unit PRIVATE zynqtag opencv_core opencv_calib3d GTest::gtest_main
+  zt_warnings)
+target_include_directories(test_pose_unit PRIVATE ${OpenCV_INCLUDE_DIRS})
+gtest_discover_tests(test_pose_unit DISCOVERY_TIMEOUT 60)
