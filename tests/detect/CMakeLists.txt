@@ -19,6 +19,6 @@ gtest_discover_tests(zt-test-detect-alloc DISCOVERY_TIMEOUT 60 PROPERTIES LABELS
 
 # zynqtag-detect end to end: JSON output, unreadable files, --draw
 add_test(NAME detect.cli COMMAND ${CMAKE_COMMAND}
-  -DDETECT=$<TARGET_FILE:zynqtag-detect> -DSCENE=$<TARGET_FILE:zt-test-detect>
+  -DDETECT=$<TARGET_FILE:zynqtag-detect> -DRENDER=$<TARGET_FILE:zynqtag-render>
   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
 set_tests_properties(detect.cli PROPERTIES LABELS detect)

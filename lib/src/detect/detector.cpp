@@ -693,8 +693,11 @@ struct Detector::Impl {
     // ------------------------------------------------------------- reconcile
 
     // The original's step nine, with the decision margin instead of the
-    // observed perimeter as the tie-break: of two overlapping detections of
-    // one id, keep the one with fewer corrected bits, then the larger margin.
+    // observed perimeter as the tie-break: of two overlapping detections,
+    // keep the one with fewer corrected bits, then the larger margin. As in
+    // apriltag 3, detections of any family and id conflict when they overlap
+    // (one quad decoded as tag36h11 with 0 errors and as tag16h5 with 2 is
+    // one tag36h11).
     void reconcile(int nq) {
         dets.clear();
         const int nf = static_cast<int>(fams.size());
@@ -719,7 +722,6 @@ struct Detector::Impl {
                 const double radius = per / 16;
                 bool fresh = true;
                 for (Detection& o : dets) {
-                    if (o.family != d.family || o.id != d.id) continue;
                     const double dd = std::hypot(o.center[0] - d.center[0], o.center[1] - d.center[1]);
                     if (dd >= radius) continue;
                     fresh = false;
