@@ -14,6 +14,9 @@ PACKAGES=(
   clang libclang-rt-14-dev
   # armhf cross build of lib/ and tools/, and user-mode runs of it
   gcc-arm-linux-gnueabihf g++-arm-linux-gnueabihf qemu-user
+  # the detector's tag families for armhf (multiarch; libapriltag-dev:armhf cannot be
+  # co-installed with the amd64 one, so the cross build uses the shared headers)
+  libapriltag3:armhf
   # kernel module: cross build, checkpatch (from linux-source), sparse, VM bench
   bc bison flex libssl-dev libelf-dev kmod cpio xz-utils
   sparse linux-source qemu-system-arm
