@@ -16,3 +16,7 @@ target_link_libraries(test_pose_unit PRIVATE zynqtag opencv_core opencv_calib3d 
   zt_warnings)
 target_include_directories(test_pose_unit PRIVATE ${OpenCV_INCLUDE_DIRS})
 gtest_discover_tests(test_pose_unit DISCOVERY_TIMEOUT 60)
+
+add_executable(test_pose_random test_pose_random.cpp)
+target_link_libraries(test_pose_random PRIVATE zt_pose_eval GTest::gtest_main zt_warnings)
+gtest_discover_tests(test_pose_random DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

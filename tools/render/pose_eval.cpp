@@ -226,4 +226,57 @@ Methods evaluate(const Frame& f, Detector& det) {
     return m;
 }
 
+void Stats::add(const Estimate& e) {
+    t_mm.push_back(e.t_err_m * 1e3);
+    rot_deg.push_back(e.rot_err_deg);
+    flips += e.rot_err_deg > kFlipDeg ? 1 : 0;
+}
+
+namespace {
+double mean(const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v)
+        s += x;
+    return v.empty() ? 0 : s / static_cast<double>(v.size());
+}
+double p95(std::vector<double> v) {
+    if (v.empty())
+        return 0;
+    std::sort(v.begin(), v.end());
+    const std::size_t k = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(v.size()))) - 1;
+    return v[std::min(k, v.size() - 1)];
+}
+}  // namespace
+
+double Stats::mean_t() const { return mean(t_mm); }
+double Stats::p95_t() const { return p95(t_mm); }
+double Stats::mean_r() const { return mean(rot_deg); }
+double Stats::p95_r() const { return p95(rot_deg); }
+double Stats::flip_rate() const {
+    return t_mm.empty() ? 0 : static_cast<double>(flips) / static_cast<double>(t_mm.size());
+}
+
+RandomReport run_random(int n, uint32_t seed, Detector& det, int supersample) {
+    RandomReport r;
+    std::mt19937 rng(seed);
+    for (int i = 0; i < n; ++i) {
+        RandomOptions o;
+        o.noise = (i & 1) != 0;
+        o.distortion = (i & 2) != 0;
+        o.supersample = supersample;
+        const Frame f = render_random(rng, o);
+        const Methods m = evaluate(f, det);
+        ++r.frames;
+        r.zt_detected += m.zt.ok ? 1 : 0;
+        r.at_detected += m.at.ok ? 1 : 0;
+        if (m.zt.ok && m.at.ok && m.cv.ok) {
+            ++r.common;
+            r.zt.add(m.zt);
+            r.at.add(m.at);
+            r.cv.add(m.cv);
+        }
+    }
+    return r;
+}
+
 }  // namespace zt::eval

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
@@ -68,5 +69,27 @@ Methods evaluate(const Frame& f, Detector& det);
 
 // Rotation error above which a pose counts as an ambiguity flip.
 constexpr double kFlipDeg = 5.0;
+
+// Error statistics of one estimator over a set of frames.
+struct Stats {
+    std::vector<double> t_mm, rot_deg;
+    int flips = 0;
+    void add(const Estimate& e);
+    double mean_t() const;
+    double p95_t() const;
+    double mean_r() const;
+    double p95_r() const;
+    double flip_rate() const;
+};
+
+// The randomized comparison: n frames cycling through (clean, noise,
+// distortion, noise + distortion). Statistics over the frames where all three
+// estimators have a pose (zynqtag's and OpenCV's share zynqtag's detection);
+// the detection counts say how often each detector found the tag.
+struct RandomReport {
+    int frames = 0, zt_detected = 0, at_detected = 0, common = 0;
+    Stats zt, at, cv;
+};
+RandomReport run_random(int n, uint32_t seed, Detector& det, int supersample = 4);
 
 }  // namespace zt::eval
