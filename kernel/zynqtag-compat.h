@@ -27,11 +27,11 @@
 #endif
 
 /*
- * Before 6.8, vb2 drops queue->lock around blocking waits only through
- * the wait_prepare/wait_finish ops; from 6.8 on it uses queue->lock itself
- * and the ops are deprecated (removed in 6.15).
+ * Up to 6.12, vb2 drops queue->lock around a blocking DQBUF only through
+ * the wait_prepare/wait_finish ops; from 6.13 on it uses queue->lock
+ * itself and the ops are deprecated (removed in 6.15).
  */
-#if LINUX_VERSION_CODE < KERNEL_VERSION(6, 8, 0)
+#if LINUX_VERSION_CODE < KERNEL_VERSION(6, 13, 0)
 #define ZT_NEED_VB2_WAIT_OPS	1
 #else
 #define ZT_NEED_VB2_WAIT_OPS	0

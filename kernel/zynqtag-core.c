@@ -900,6 +900,7 @@ static const struct of_device_id zt_of_match[] = {
 	{ .compatible = "zynqtag,model", .data = &zt_variant_model },
 	{ }
 };
+
 /*
  * The module aliases that MODULE_DEVICE_TABLE(of, ...) would generate,
  * spelled out: Debian's armhf headers build modules with the host's

@@ -48,11 +48,17 @@ $(CHECKPATCH_DIR)/.stamp:
 	  '*/scripts/checkpatch.pl' '*/scripts/spelling.txt' '*/scripts/const_structs.checkpatch'
 	touch $@
 
+# zynqtag-compat.h is the one place that compares LINUX_VERSION_CODE, which
+# checkpatch flags (LINUX_VERSION_CODE, CONSTANT_COMPARISON) because in-tree
+# code has no use for it; an out-of-tree module built for 6.1 and 6.12 must.
+# Those two types are ignored for that file only; everything else is --strict.
+CHECKPATCH := $(CHECKPATCH_DIR)/scripts/checkpatch.pl --strict --no-tree --terse --show-types \
+              --ignore SPDX_LICENSE_TAG,FILE_PATH_CHANGES
 kernel-check: $(CHECKPATCH_DIR)/.stamp kernel-fetch
 	@set -e; echo "kernel-check: checkpatch --strict"; \
-	  $(CHECKPATCH_DIR)/scripts/checkpatch.pl --strict --no-tree --terse --show-types \
-	    --ignore SPDX_LICENSE_TAG,FILE_PATH_CHANGES \
-	    -f kernel/*.c kernel/*.h | tee build/checkpatch/report.txt; \
+	  { $(CHECKPATCH) -f $(filter-out kernel/zynqtag-compat.h,$(wildcard kernel/*.c kernel/*.h)) || true; \
+	    $(CHECKPATCH) --ignore LINUX_VERSION_CODE,CONSTANT_COMPARISON -f kernel/zynqtag-compat.h || true; \
+	  } | tee build/checkpatch/report.txt; \
 	  if grep -qE ': (ERROR|WARNING|CHECK):' build/checkpatch/report.txt; then \
 	    echo "kernel-check: checkpatch found problems" >&2; exit 1; fi
 	@set -e; for k in $(KERNELS); do \

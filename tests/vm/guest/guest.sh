@@ -55,35 +55,45 @@ DBG=/sys/kernel/debug/zynqtag/$PDEV
 result load PASS "$DEV $PDEV"
 
 # --- v4l2-compliance ---
-compliance() { # name args...
-	n=$1
-	shift
+# Failures that come only from Debian's v4l-utils (1.22) being older than
+# the kernel, each with its reason. They are reported, never hidden: the
+# result line names them, and any other failure fails the check.
+#  - 6.8 turned v4l2_create_buffers.reserved[0] into max_num_buffers, which
+#    the kernel fills in; v4l2-compliance 1.22 still requires it to be 0.
+KNOWN_OLD_UTILS='v4l2-test-buffers.cpp([0-9]*): check_0(crbufs.reserved, sizeof(crbufs.reserved))'
+KNOWN_REASON="v4l-utils $(v4l2-compliance --version 2>/dev/null | sed -n 's/.*version \([0-9.]*\).*/\1/p' | head -n 1) checks v4l2_create_buffers.max_num_buffers (kernel 6.8+) as reserved"
+compliance() { # name need_no_warnings args...
+	n=$1 nowarn=$2
+	shift 2
 	timeout 600 v4l2-compliance "$@" >$OUT/$n.log 2>&1
 	rc=$?
 	tot=$(grep '^Total for' $OUT/$n.log | tail -n 1)
 	echo "$tot" >$OUT/$n.total
 	fails=$(echo "$tot" | sed -n 's/.*Failed: \([0-9]*\).*/\1/p')
 	warns=$(echo "$tot" | sed -n 's/.*Warnings: \([0-9]*\).*/\1/p')
-	echo "$fails $warns $rc"
+	known=0
+	case "$K" in 6.1) ;; *) known=$(grep -c "fail: $KNOWN_OLD_UTILS" $OUT/$n.log) ;; esac
+	other=$(grep 'fail:' $OUT/$n.log | grep -vc "fail: $KNOWN_OLD_UTILS")
+	if [ -z "$fails" ]; then
+		result "$n" FAIL "no totals (rc=$rc): $(tail -n 3 $OUT/$n.log | tr '\n' ' ')"
+	elif [ "$nowarn" = 1 ] && [ "$warns" != 0 ]; then
+		result "$n" FAIL "$tot: $(grep 'warn:' $OUT/$n.log | head -n 5 | tr '\n' ' ')"
+	elif [ "$fails" = 0 ]; then
+		result "$n" PASS "$tot"
+	elif [ "$other" = 0 ] && [ "$fails" -le "$known" ]; then
+		result "$n" PASS "$tot; the $fails failure(s) are known old-v4l-utils ones: $KNOWN_REASON"
+	else
+		result "$n" FAIL "$tot: $(grep 'fail:' $OUT/$n.log | head -n 5 | tr '\n' ' ')"
+	fi
 }
-set -- $(compliance compliance -d "$DEV" -s)
-if [ "${1:-x}" = 0 ] && [ "${2:-x}" = 0 ]; then
-	result compliance PASS "$(cat $OUT/compliance.total)"
-else
-	result compliance FAIL "$(cat $OUT/compliance.total) rc=${3:-?}: $(grep -E 'fail:|warn:' $OUT/compliance.log | head -n 5 | tr '\n' ' ')"
-fi
+compliance compliance 1 -d "$DEV" -s
 
 modprobe vivid n_devs=1 node_types=0x1 allocators=1
 VIVID=$(find_node vivid) || VIVID=
 if [ -z "$VIVID" ]; then
 	result compliance-dmabuf FAIL "vivid did not load"
 else
-	set -- $(compliance compliance-dmabuf -d "$DEV" -s -e "$VIVID")
-	if [ "${1:-x}" = 0 ]; then
-		result compliance-dmabuf PASS "$(cat $OUT/compliance-dmabuf.total) exporter $VIVID"
-	else
-		result compliance-dmabuf FAIL "$(cat $OUT/compliance-dmabuf.total) rc=${3:-?}: $(grep -E 'fail:' $OUT/compliance-dmabuf.log | head -n 5 | tr '\n' ' ')"
-	fi
+	compliance compliance-dmabuf 0 -d "$DEV" -s -e "$VIVID"
 fi
 modprobe vgem
 
@@ -111,7 +121,7 @@ pipeline pipe-grey GREY 150
 pipeline pipe-ztmt-s0 ZTMT 0
 
 # --- stress ---
-check stress-8ctx 600 $STRESS multi "$DEV" 8 40
+check stress-8ctx 600 $STRESS multi "$DEV" 8 100
 check stress-streamcycles 600 $STRESS cycles "$DEV" 200
 check stress-closemid 300 $STRESS closemid "$DEV" 30
 
