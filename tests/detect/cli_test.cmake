@@ -87,8 +87,8 @@ foreach(i RANGE ${last})
     message(FATAL_ERROR "detected id ${id} is not in the scene")
   endif()
 endforeach()
-if(NOT EXISTS ${OUT}/draw/scene.png)
-  message(FATAL_ERROR "--draw wrote no ${OUT}/draw/scene.png")
+if(NOT EXISTS ${OUT}/draw/scene-tags.png)
+  message(FATAL_ERROR "--draw wrote no ${OUT}/draw/scene-tags.png")
 endif()
 
 # all readable: exit 0; text mode lists the tags

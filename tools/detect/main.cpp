@@ -34,7 +34,8 @@ const char* kUsage =
     "  --sigma S           blur sigma of the planes, pixels, 0..2 (default 0.8)\n"
     "  --threads N         worker threads of the detector (default 1)\n"
     "  --max-hamming N     bits the decoder may correct, 0..3 (default 2)\n"
-    "  --draw DIR          write each image with quads, ids and corner order drawn to DIR\n"
+    "  --draw DIR          write each image with quads, ids and corner order drawn (corner 0 red,\n"
+    "                      1 green, 2 blue, 3 yellow) to DIR/NAME-tags.png\n"
     "  --debug DIR         write each stage's picture (edges, clusters, segments, quads) to DIR\n"
     "Images: PNG, JPEG, PGM (anything OpenCV reads); other files are opened as video.\n";
 
@@ -193,7 +194,8 @@ void draw(const std::string& dir, const std::string& name, const cv::Mat& gray,
         cv::putText(im, label, cv::Point(static_cast<int>(d.center[0]) - 20, static_cast<int>(d.center[1])),
                     cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 0, 255}, 1, cv::LINE_AA);
     }
-    const std::string path = dir + "/" + name + ".png";
+    // NAME-tags.png: never the input's own name, so --draw . cannot overwrite it
+    const std::string path = dir + "/" + name + "-tags.png";
     if (!cv::imwrite(path, im)) throw zt::IoError(path + ": cannot write the picture");
 }
 

@@ -15,6 +15,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
+#include <type_traits>
 
 #include "detect/decode.hpp"
 #include "detect/geometry.hpp"
@@ -65,6 +67,29 @@ struct Quad {
     bool light_inside;  // white quad on a dark surround (reversed border)
 };
 
+// A frame-size buffer of trivial elements, left uninitialized: the stages
+// write before they read, so the first frame pays page faults only for the
+// memory it touches, not for zero-filling the worst case (~30 MB at 640x480).
+template <class T>
+class Buffer {
+    static_assert(std::is_trivially_default_constructible<T>::value, "trivial elements only");
+
+public:
+    void resize(size_t n) {
+        if (n > cap_) {
+            p_.reset(new T[n]);
+            cap_ = n;
+        }
+    }
+    T& operator[](size_t i) { return p_[i]; }
+    const T& operator[](size_t i) const { return p_[i]; }
+    T* data() { return p_.get(); }
+
+private:
+    std::unique_ptr<T[]> p_;
+    size_t cap_ = 0;
+};
+
 using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t0) {
@@ -102,16 +127,17 @@ struct Detector::Impl {
     // frame-size state
     int W = 0, H = 0;
     PlaneSet planes;
-    std::vector<uint32_t> code;      // per pixel: 4 packed edge costs, 0xFF = none
+    Buffer<uint32_t> code;      // per pixel: 4 packed edge costs, 0xFF = none
     std::vector<uint32_t> hist;      // per band: counting-sort histogram
-    std::vector<uint32_t> edges;     // sorted edges: pixel * 4 + neighbour
-    std::vector<Node> nodes;
-    std::vector<uint32_t> ccount, cstart;  // per cluster
-    std::vector<uint32_t> tmp_xy, tmp_lab, points;
-    std::vector<SegFit> fits;
-    std::vector<Segment> segs;
-    std::vector<uint32_t> gcount, gstart, gids;  // chain grid
-    std::vector<uint32_t> children;
+    Buffer<uint32_t> edges;     // sorted edges: pixel * 4 + neighbour
+    Buffer<Node> nodes;
+    Buffer<uint32_t> ccount, cstart;  // per cluster
+    Buffer<uint32_t> tmp_xy, tmp_lab, points;
+    Buffer<SegFit> fits;
+    Buffer<Segment> segs;
+    std::vector<uint32_t> gcount, gstart;
+    Buffer<uint32_t> gids;  // chain grid
+    Buffer<uint32_t> children;
     std::vector<Quad> quads;
     std::vector<detail::QuadResult> results;  // per quad x family
     std::vector<Detection> dets;

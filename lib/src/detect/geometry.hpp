@@ -12,7 +12,7 @@ namespace zt {
 namespace detail {
 
 struct Vec2 {
-    double x = 0, y = 0;
+    double x, y;  // trivial, so frame-size buffers of points need no zero fill
 };
 
 inline double dist(const Vec2& a, const Vec2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
