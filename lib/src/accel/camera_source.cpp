@@ -181,6 +181,7 @@ CaptureSource::CaptureSource(const CaptureConfig& config) : impl_(std::make_uniq
     m.description = "camera " + path + " (" + m.node.driver() + ", " + detail::fourcc_str(pf) +
                     " " + std::to_string(w) + "x" + std::to_string(h) + ", stride " +
                     std::to_string(m.luma_stride) +
+                    (m.mplane ? ", multi-planar" : ", single-planar") +
                     (m.in_place ? ", zero-copy luma" : ", luma copied") + ")";
 }
 

@@ -437,6 +437,69 @@ void check_vivid(uint32_t fourcc, const char* fname) {
     }
 }
 
+bool write_sysfs(const std::string& path, const std::string& value);
+
+// The point of pipelining: the core works while the CPU does something else
+// with the previous frame. The model's finish_late_ms turns each job into a
+// core that takes 40 ms of wall time without using the CPU; the caller
+// spends 30 ms of CPU on each result (standing in for the detector). Sync
+// pays both, pipelined (2 in flight) only the larger.
+void check_overlap() {
+    const std::string knob = "/sys/kernel/debug/zynqtag/" + env("ZT_PDEV") + "/finish_late_ms";
+    if (::access(knob.c_str(), W_OK) != 0) {
+        check(false, "pipelined_overlaps_core_and_cpu", "no " + knob);
+        return;
+    }
+    using Clock = std::chrono::steady_clock;
+    auto spin = [](int ms) {
+        const auto end = Clock::now() + std::chrono::milliseconds(ms);
+        volatile unsigned x = 0;
+        while (Clock::now() < end)
+            x = x + 1;
+    };
+    try {
+        zt::AccelConfig c = config(zt::BackendKind::V4l2, 160, 120);
+        c.planes = zt::kPlanesGradient;
+        auto acc = zt::Accelerator::open(c);
+        auto frame = test_frame(160, 120, 4);
+        const int n = 16, core_ms = 40, cpu_ms = 30;
+        write_sysfs(knob, std::to_string(core_ms));
+        acc->process(frame.view()).release();
+        auto t0 = Clock::now();
+        for (int i = 0; i < n; ++i) {
+            zt::Output o = acc->process(frame.view());
+            spin(cpu_ms);
+        }
+        const double sync_ms =
+            std::chrono::duration<double, std::milli>(Clock::now() - t0).count() / n;
+        int sent = 0, got = 0;
+        t0 = Clock::now();
+        while (got < n) {
+            while (sent < n && acc->free_slots() > 0)
+                acc->queue(frame.view(), static_cast<uint64_t>(sent++));
+            if (auto o = acc->dequeue(-1)) {
+                o->release();  // its slot goes back to the core before the CPU work
+                ++got;
+                while (sent < n && acc->free_slots() > 0)
+                    acc->queue(frame.view(), static_cast<uint64_t>(sent++));
+                spin(cpu_ms);
+            }
+        }
+        const double pipe_ms =
+            std::chrono::duration<double, std::milli>(Clock::now() - t0).count() / n;
+        write_sysfs(knob, "0");
+        char d[200];
+        std::snprintf(d, sizeof d,
+                      "core %d ms + cpu %d ms per frame: sync %.1f ms/frame, pipelined(2) %.1f "
+                      "ms/frame, speed-up %.2f",
+                      core_ms, cpu_ms, sync_ms, pipe_ms, sync_ms / pipe_ms);
+        check(sync_ms / pipe_ms >= 1.25, "pipelined_overlaps_core_and_cpu", d);
+    } catch (const std::exception& e) {
+        write_sysfs(knob, "0");
+        check(false, "pipelined_overlaps_core_and_cpu", e.what());
+    }
+}
+
 // Steady state on the device: sync, pipelined, and dmabuf input from the
 // camera make no heap allocation after the first frame.
 void check_no_alloc() {
@@ -485,8 +548,6 @@ void check_no_alloc() {
         check(false, "v4l2_no_heap_allocation_steady_state", e.what());
     }
 }
-
-bool write_sysfs(const std::string& path, const std::string& value);
 
 // The model's fault knobs: a job that never finishes comes back (by the
 // driver's watchdog) as a failed frame: DeviceError naming the flag, counted,
@@ -731,6 +792,7 @@ int mode_all() {
     check_vgem();
     check_dma_heaps();
     check_faults();
+    check_overlap();
     check_unbind();
     std::printf("zt-vm-accel: %d checks, %d failed\n", g_checks, g_failures);
     return g_failures ? 1 : 0;
