@@ -25,3 +25,8 @@ target_link_libraries(zt_pose_eval PUBLIC zt_apriltag_ref zynqtag
 if(TARGET zynqtag-bench)
   target_link_libraries(zynqtag-bench PRIVATE zt_pose_eval)
 endif()
+if(TARGET zynqtag-bench)
+  target_compile_definitions(zynqtag-bench PRIVATE
+    ZT_THESIS_CASES="${PROJECT_SOURCE_DIR}/tests/pose/thesis_cases.txt")
+  target_link_libraries(zynqtag-bench PRIVATE opencv_calib3d)
+endif()

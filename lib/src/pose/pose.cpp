@@ -246,7 +246,7 @@ Solution refine(const Problem& pb, Matrix3d R, Vector3d t, const PoseOptions& op
                 residuals(pb, R, t, r, &J);
                 const double old = cost;
                 cost = r.squaredNorm();
-                if (gain <= 1e-14 * old || d.norm() < 1e-14 * (1 + t.norm()))
+                if (gain <= 1e-12 * old || d.norm() < 1e-12 * (1 + t.norm()))
                     it = opt.max_iterations;  // converged
                 break;
             }
@@ -399,14 +399,17 @@ PoseResult estimate_pose(const std::vector<Vec3>& object, const std::vector<Vec2
         throw InvalidArgument("pose: degenerate image points (no homography)");
 
     // Refine the starts (best first), keep distinct minima.
-    std::sort(starts.begin(), starts.end(), [&](const auto& a, const auto& b) {
-        return rms_of(pb, a.first, a.second) < rms_of(pb, b.first, b.second);
-    });
-    if (starts.size() > 6)
-        starts.resize(6);
+    std::vector<std::pair<double, std::size_t>> order;
+    for (std::size_t i = 0; i < starts.size(); ++i)
+        order.emplace_back(rms_of(pb, starts[i].first, starts[i].second), i);
+    std::sort(order.begin(), order.end());
+    if (order.size() > 6)
+        order.resize(6);
     std::vector<Solution> sols;
-    for (const auto& s : starts) {
-        Solution r = refine(pb, s.first, s.second, opt);
+    for (const auto& [rms0, i] : order) {
+        if (!std::isfinite(rms0))
+            continue;  // a start behind the camera
+        Solution r = refine(pb, starts[i].first, starts[i].second, opt);
         if (!std::isfinite(r.rms))
             continue;
         bool dup = false;
