@@ -3,7 +3,7 @@
 if(ZT_CROSS_ARMHF)
   return()
 endif()
-add_executable(zynqtag-detect main.cpp)
+add_executable(zynqtag-detect main.cpp pose_cli.cpp)
 target_link_libraries(zynqtag-detect PRIVATE zynqtag zt_warnings ${OpenCV_LIBS})
 target_include_directories(zynqtag-detect PRIVATE ${OpenCV_INCLUDE_DIRS})
 # the detect mode of zynqtag-bench compares with libapriltag

@@ -24,6 +24,8 @@
 #include <zynqtag/detector.hpp>
 #include <zynqtag/error.hpp>
 
+#include "pose_cli.hpp"
+
 namespace {
 
 const char* kUsage =
@@ -48,6 +50,7 @@ struct Options {
     int max_hamming = 2;
     std::string draw_dir, debug_dir;
     std::vector<std::string> inputs;
+    zt::cli::PoseCli pose;  // --tag-size, --camera, --calib, --bundle (pose_cli.hpp)
 };
 
 std::string json_escape(const std::string& s) {
@@ -140,7 +143,8 @@ private:
 };
 
 void print_json(const std::string& image, int frame, const cv::Mat& g, const std::string& backend,
-                const zt::Detector& det, const std::vector<zt::Detection>& dets) {
+                const zt::Detector& det, const std::vector<zt::Detection>& dets,
+                const zt::cli::PoseCli& pose) {
     const zt::DetectorStats& s = det.stats();
     std::printf("{\"image\": \"%s\", ", json_escape(image).c_str());
     if (frame >= 0) std::printf("\"frame\": %d, ", frame);
@@ -156,14 +160,15 @@ void print_json(const std::string& image, int frame, const cv::Mat& g, const std
                     i ? ", " : "", d.family, d.id, d.hamming, d.margin, d.center[0], d.center[1]);
         for (int k = 0; k < 4; k++)
             std::printf("%s[%.4f, %.4f]", k ? ", " : "", d.corners[k][0], d.corners[k][1]);
-        std::printf("]}");
+        std::printf("]%s}", pose.json(d, g.cols, g.rows).c_str());
     }
-    std::printf("]}\n");
+    std::printf("]%s}\n", pose.frame_json(dets, g.cols, g.rows).c_str());
     std::fflush(stdout);
 }
 
 void print_text(const std::string& image, int frame, const zt::Detector& det,
-                const std::vector<zt::Detection>& dets) {
+                const std::vector<zt::Detection>& dets, const cv::Mat& g,
+                const zt::cli::PoseCli& pose) {
     std::printf("%s", image.c_str());
     if (frame >= 0) std::printf(" frame %d", frame);
     std::printf(": %zu tag(s), %.2f ms\n", dets.size(), det.stats().total_ms);
@@ -171,12 +176,12 @@ void print_text(const std::string& image, int frame, const zt::Detector& det,
         std::printf("  %s id %d  hamming %d  margin %.1f  center (%.2f, %.2f)  corners", d.family, d.id,
                     d.hamming, d.margin, d.center[0], d.center[1]);
         for (int k = 0; k < 4; k++) std::printf(" (%.2f, %.2f)", d.corners[k][0], d.corners[k][1]);
-        std::printf("\n");
+        std::printf("\n%s", pose.text(d, g.cols, g.rows).c_str());
     }
 }
 
 void draw(const std::string& dir, const std::string& name, const cv::Mat& gray,
-          const std::vector<zt::Detection>& dets) {
+          const std::vector<zt::Detection>& dets, const zt::cli::PoseCli& pose) {
     cv::Mat im;
     cv::cvtColor(gray, im, cv::COLOR_GRAY2BGR);
     const int sh = 4;  // fixed-point bits for sub-pixel drawing
@@ -194,6 +199,7 @@ void draw(const std::string& dir, const std::string& name, const cv::Mat& gray,
         cv::putText(im, label, cv::Point(static_cast<int>(d.center[0]) - 20, static_cast<int>(d.center[1])),
                     cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 0, 255}, 1, cv::LINE_AA);
     }
+    pose.draw(im, dets);  // pose axes, when poses are on
     // NAME-tags.png: never the input's own name, so --draw . cannot overwrite it
     const std::string path = dir + "/" + name + "-tags.png";
     if (!cv::imwrite(path, im)) throw zt::IoError(path + ": cannot write the picture");
@@ -227,6 +233,7 @@ bool parse(int argc, char** argv, Options& o) {
         };
         if (a == "--help" || a == "-h") {
             std::fputs(kUsage, stdout);
+            std::fputs(zt::cli::PoseCli::usage(), stdout);
             return false;
         } else if (a == "--json") {
             o.json = true;
@@ -249,6 +256,8 @@ bool parse(int argc, char** argv, Options& o) {
             o.draw_dir = value("--draw");
         } else if (a == "--debug") {
             o.debug_dir = value("--debug");
+        } else if (o.pose.parse_option(argc, argv, i)) {
+            // a pose option (pose_cli.hpp)
         } else if (a.size() > 1 && a[0] == '-') {
             throw zt::InvalidArgument("unknown option '" + a + "' (see --help)");
         } else {
@@ -256,6 +265,7 @@ bool parse(int argc, char** argv, Options& o) {
         }
     }
     if (o.families.empty()) o.families.push_back("tag36h11");
+    o.pose.finish();
     if (o.inputs.empty()) throw zt::InvalidArgument("no input files (see --help)");
     return true;
 }
@@ -297,12 +307,12 @@ int main(int argc, char** argv) {
         const zt::GrayView g{gray.data, gray.cols, gray.rows, static_cast<std::ptrdiff_t>(gray.step)};
         const std::vector<zt::Detection>& dets = src->detect(*det, g);
         if (o.json)
-            print_json(name, frame, gray, src->description(), *det, dets);
+            print_json(name, frame, gray, src->description(), *det, dets, o.pose);
         else
-            print_text(name, frame, *det, dets);
+            print_text(name, frame, *det, dets, gray, o.pose);
         std::string out = base_name(name);
         if (frame >= 0) out += "-" + std::to_string(frame);
-        if (!o.draw_dir.empty()) draw(o.draw_dir, out, gray, dets);
+        if (!o.draw_dir.empty()) draw(o.draw_dir, out, gray, dets, o.pose);
         if (!o.debug_dir.empty()) write_debug(o.debug_dir, out, *det);
     };
     for (const std::string& path : o.inputs) {
