@@ -20,3 +20,11 @@ gtest_discover_tests(test_pose_unit DISCOVERY_TIMEOUT 60)
 add_executable(test_pose_random test_pose_random.cpp)
 target_link_libraries(test_pose_random PRIVATE zt_pose_eval GTest::gtest_main zt_warnings)
 gtest_discover_tests(test_pose_random DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+add_executable(test_pose_cli test_pose_cli.cpp)
+target_link_libraries(test_pose_cli PRIVATE opencv_core GTest::gtest_main zt_warnings)
+target_include_directories(test_pose_cli PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(test_pose_cli PRIVATE ZT_RENDER_BIN="$<TARGET_FILE:zynqtag-render>"
+  ZT_DETECT_BIN="$<TARGET_FILE:zynqtag-detect>")
+add_dependencies(test_pose_cli zynqtag-render zynqtag-detect)
+gtest_discover_tests(test_pose_cli DISCOVERY_TIMEOUT 60)
