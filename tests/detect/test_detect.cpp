@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 #include <string>
 #include <vector>
 
@@ -390,3 +391,46 @@ TEST(Detect, DebugImagesShowEachStage) {
     EXPECT_GT(det.stats().edges, 0);
     EXPECT_GE(det.stats().quads, 1);
 }
+
+#ifdef ZT_DETECT_CLI
+// zynqtag-detect on a video file: one JSON line per frame, progress on stderr.
+TEST(DetectCli, VideoFramesAreDetected) {
+    const std::string dir = ::testing::TempDir();
+    const std::string video = dir + "/zt_detect_clip.avi";
+    cv::VideoWriter vw(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, cv::Size(320, 240), false);
+    ASSERT_TRUE(vw.isOpened()) << "OpenCV cannot write MJPG AVI";
+    for (int f = 0; f < 5; f++) {
+        zt_test::SceneOptions o;
+        o.width = 320;
+        o.height = 240;
+        o.supersample = 4;
+        TagPlacement t;
+        t.id = 21;
+        t.corners = zt_test::place(100 + 20 * f, 120, 70, 0.2 * f);
+        vw.write(zt_test::render({t}, o));
+    }
+    vw.release();
+    const std::string out = dir + "/zt_detect_clip.jsonl", err = dir + "/zt_detect_clip.err";
+    const std::string cmd = std::string(ZT_DETECT_CLI) + " --json " + video + " > " + out + " 2> " + err;
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    std::FILE* fp = std::fopen(out.c_str(), "r");
+    ASSERT_NE(fp, nullptr);
+    char line[8192];
+    int frames = 0, hits = 0;
+    while (std::fgets(line, sizeof line, fp)) {
+        const std::string l = line;
+        EXPECT_NE(l.find("\"frame\": " + std::to_string(frames)), std::string::npos) << l;
+        hits += l.find("\"id\": 21,") != std::string::npos;
+        frames++;
+    }
+    std::fclose(fp);
+    EXPECT_EQ(frames, 5);
+    EXPECT_EQ(hits, 5);
+    fp = std::fopen(err.c_str(), "r");
+    ASSERT_NE(fp, nullptr);
+    const size_t n = std::fread(line, 1, sizeof line - 1, fp);
+    line[n] = 0;
+    std::fclose(fp);
+    EXPECT_NE(std::string(line).find("100%"), std::string::npos) << "no progress bar: " << line;
+}
+#endif
