@@ -6,6 +6,7 @@
 // apriltag 3's. Prints the table docs/pose.md carries.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -23,9 +24,10 @@ TEST(PoseThesis, AllCasesWithinOneMillimetreAndHalfADegree) {
     zt::Detector det({"tag36h11"});
     double sum_zt_t = 0, sum_at_t = 0, sum_zt_r = 0, sum_at_r = 0, max_zt_t = 0, max_zt_a = 0;
     int detected = 0, at_detected = 0;
-    std::printf("| table | truth x y z (m) | truth pitch roll yaw | thesis err t (mm) | thesis err "
-                "p/r/y (deg) | zynqtag err t (mm) | zynqtag err p/r/y (deg) | apriltag3 err t "
-                "(mm) | apriltag3 err p/r/y (deg) |\n|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("| case | truth x y z (m) | truth p r y (deg) | thesis x y z | thesis p r y | thesis "
+                "err t (mm) / angle (deg) | zynqtag x y z | zynqtag p r y | zynqtag err t (mm) / "
+                "angle (deg) | apriltag 3 err t (mm) / angle (deg) |\n"
+                "|---|---|---|---|---|---|---|---|---|---|\n");
     for (const auto& c : cases) {
         const auto f = zt::eval::render_thesis_case(c);
         const auto m = zt::eval::evaluate(f, det);
@@ -33,18 +35,26 @@ TEST(PoseThesis, AllCasesWithinOneMillimetreAndHalfADegree) {
         const double th_t = std::sqrt(std::pow(c.thesis[0] - g.thesis_xyz[0], 2) +
                                       std::pow(c.thesis[1] - g.thesis_xyz[1], 2) +
                                       std::pow(c.thesis[2] - g.thesis_xyz[2], 2));
-        std::printf("| %s | %.4f %.4f %.4f | %.1f %.1f %.1f | %.1f | %.2f %.2f %.2f |", c.table.c_str(),
-                    g.thesis_xyz[0], g.thesis_xyz[1], g.thesis_xyz[2], g.pitch_deg, g.roll_deg,
-                    g.yaw_deg, th_t * 1e3, std::abs(c.thesis[3] - g.pitch_deg),
-                    std::abs(c.thesis[4] - g.roll_deg), std::abs(c.thesis[5] - g.yaw_deg));
-        for (const auto* e : {&m.zt, &m.at}) {
-            if (e->ok)
-                std::printf(" %.3f | %.3f %.3f %.3f |", e->t_err_m * 1e3, e->angle_err_deg[0],
-                            e->angle_err_deg[1], e->angle_err_deg[2]);
-            else
-                std::printf(" missed | missed |");
-        }
-        std::printf("\n");
+        const double th_a = std::max({std::abs(c.thesis[3] - g.pitch_deg),
+                                      std::abs(c.thesis[4] - g.roll_deg),
+                                      std::abs(c.thesis[5] - g.yaw_deg)});
+        std::printf("| %s | %.4f %.4f %.4f | %.1f %.1f %.1f | %.4f %.4f %.4f | %.3f %.3f %.3f | "
+                    "%.1f / %.2f |",
+                    c.table.c_str(), g.thesis_xyz[0], g.thesis_xyz[1], g.thesis_xyz[2],
+                    g.pitch_deg + 0.0, g.roll_deg + 0.0, g.yaw_deg + 0.0, c.thesis[0], c.thesis[1],
+                    c.thesis[2], c.thesis[3], c.thesis[4], c.thesis[5], th_t * 1e3, th_a);
+        if (m.zt.ok)
+            std::printf(" %.4f %.4f %.4f | %.3f %.3f %.3f | %.3f / %.3f |", m.zt.cam.thesis_xyz[0],
+                        m.zt.cam.thesis_xyz[1], m.zt.cam.thesis_xyz[2], m.zt.cam.pitch_deg,
+                        m.zt.cam.roll_deg, m.zt.cam.yaw_deg, m.zt.t_err_m * 1e3,
+                        *std::max_element(m.zt.angle_err_deg.begin(), m.zt.angle_err_deg.end()));
+        else
+            std::printf(" missed | missed | missed |");
+        if (m.at.ok)
+            std::printf(" %.3f / %.3f |\n", m.at.t_err_m * 1e3,
+                        *std::max_element(m.at.angle_err_deg.begin(), m.at.angle_err_deg.end()));
+        else
+            std::printf(" missed |\n");
         EXPECT_TRUE(m.zt.ok) << "case " << c.table << " not detected by zynqtag";
         if (m.zt.ok) {
             ++detected;
