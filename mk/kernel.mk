@@ -15,7 +15,7 @@ KERNEL_SRCS   := $(wildcard kernel/*.c kernel/*.h) kernel/Kbuild kernel/uapi/lin
 KERNEL_CROSS  ?= arm-linux-gnueabihf-
 KERNEL_JOBS   ?= 2
 
-.PHONY: kernel kernel-fetch kernel-check $(addprefix kernel-,$(KERNELS))
+.PHONY: kernel kernel-fetch kernel-check kernel-build-one
 
 kernel-fetch:
 	tests/vm/fetch.sh $(KERNELS)

@@ -14,30 +14,46 @@ out=${ZT_VM_DIR:-$top/build/vm}
 debs=$out/debs
 mkdir -p "$debs"
 
-# Packages are named pkg:armhf, or plain pkg for an architecture-independent one.
+# Packages are named pkg:armhf, or plain pkg for an architecture-independent
+# one. Candidate versions are looked up once per run, all in one apt-cache
+# call (apt-cache is slow on a loaded machine).
+declare -A VER
 arch_of() { case "$1" in *:*) echo "${1#*:}" ;; *) echo all ;; esac; }
+lookup() { # pkg[:arch]... -> VER[pkg[:arch]]
+	local p cur=
+	local -a q=()
+	for p in "$@"; do [ -n "${VER[$p]:-}" ] || q+=("$p"); done
+	[ ${#q[@]} -gt 0 ] || return 0
+	local line
+	while IFS= read -r line; do
+		case "$line" in
+		[a-z0-9]*:) cur=${line%:} ;;
+		*"Candidate: "*) [ -n "$cur" ] && VER[$cur]=${line##*Candidate: } ;;
+		esac
+	done < <(apt-cache policy "${q[@]}")
+	for p in "${q[@]}"; do
+		case "${VER[$p]:-(none)}" in
+		"(none)") echo "fetch: no candidate for $p" >&2; exit 1 ;;
+		esac
+	done
+}
+debfile() { # pkg[:arch] -> path of the cached .deb of the candidate version
+	local name=${1%%:*} arch ver
+	arch=$(arch_of "$1")
+	ver=${VER[$1]}
+	echo "$debs/${name}_${ver//:/%3a}_${arch}.deb"
+}
 download() { # pkg[:arch] ... -> into $debs unless a .deb of that name/version is there
-	local want=()
-	local p name arch ver f
+	local want=() p
+	lookup "$@"
 	for p in "$@"; do
-		name=${p%%:*}
-		arch=$(arch_of "$p")
-		ver=$(apt-cache policy "$p" | sed -n 's/^ *Candidate: //p')
-		[ -n "$ver" ] && [ "$ver" != "(none)" ] || { echo "fetch: no candidate for $p" >&2; exit 1; }
-		f="$debs/${name}_${ver//:/%3a}_${arch}.deb"
-		[ -s "$f" ] || want+=("$p=$ver")
+		[ -s "$(debfile "$p")" ] || want+=("${p}=${VER[$p]}")
 	done
 	if [ ${#want[@]} -gt 0 ]; then
 		echo "fetch: apt-get download ${want[*]}"
 		# -o APT::Sandbox::User=root: the cache dir is root's, not _apt's
 		(cd "$debs" && apt-get download -q -o APT::Sandbox::User=root "${want[@]}")
 	fi
-}
-debfile() { # pkg:arch -> path of the cached .deb of the candidate version
-	local name=${1%%:*} arch ver
-	arch=$(arch_of "$1")
-	ver=$(apt-cache policy "$1" | sed -n 's/^ *Candidate: //p')
-	echo "$debs/${name}_${ver//:/%3a}_${arch}.deb"
 }
 unpack() { # root pkg:arch...
 	local root=$1 p
@@ -73,7 +89,8 @@ fi
 
 # --- kernels ---
 for series in "$@"; do
-	eval "$("$here/resolve.sh" "$series")"
+	res=$("$here/resolve.sh" "$series") || exit 1
+	eval "$res"
 	have=$(dpkg-query -W -f='${Version}' "$ZT_KBUILD" 2>/dev/null || true)
 	if [ "$have" != "$ZT_PKGVER" ]; then
 		echo "fetch: $ZT_KBUILD $ZT_PKGVER (amd64) is not installed (have '${have:-none}'): run 'make setup' as root" >&2
@@ -95,7 +112,7 @@ for series in "$@"; do
 		done
 		# the flavour's Makefile includes the -common tree by absolute path
 		sed -i "s|^include /usr/src/|include $src/|" "$src/$ZT_HEADERS/Makefile"
-		"$here/resolve.sh" "$series" >"$d/env.sh"
+		echo "$res" >"$d/env.sh"
 		echo "$ZT_PKGVER" >"$d/stamp"
 	fi
 	echo "fetch: $series ready: $ZT_KVER ($ZT_PKGVER) in $d"

@@ -40,15 +40,19 @@ kver=${image#linux-image-}
 headers=linux-headers-$kver
 common=$(dep_of "$headers:armhf" '^linux-headers-.*-common$')
 kbuild=$(dep_of "$headers:armhf" '^linux-kbuild-')
-pkgver=$(apt-cache policy "$headers:armhf" | sed -n 's/^ *Candidate: //p')
-kbver=$(apt-cache policy "$kbuild:amd64" | sed -n 's/^ *Candidate: //p')
+# one apt-cache call for both: the headers' candidate and kbuild's versions
+pol=$(apt-cache policy "$headers:armhf" "$kbuild:amd64")
+pkgver=$(awk -v h="$headers:armhf:" '$0 == h { on = 1; next } /^[^ ]/ { on = 0 }
+	on && $1 == "Candidate:" { print $2; exit }' <<<"$pol")
+kbvers=$(awk -v h="$kbuild:amd64:" -v h2="$kbuild:" '$0 == h || $0 == h2 { on = 1; next } /^[^ ]/ { on = 0 }
+	on && /^ +(\*\*\* )?[0-9]/ { print ($1 == "***") ? $2 : $1 }' <<<"$pol")
 if [ -z "$common" ] || [ -z "$kbuild" ] || [ -z "$pkgver" ]; then
 	echo "resolve.sh: incomplete resolution for $series ($image)" >&2
 	exit 1
 fi
 # linux-kbuild-6.1 is one package name for many versions: insist on the same one.
-if ! apt-cache madison "$kbuild" | awk -F'|' '{gsub(/ /,"",$2); print $2}' | grep -qxF "$pkgver"; then
-	echo "resolve.sh: $kbuild has no version $pkgver for amd64 (candidate $kbver)" >&2
+if ! grep -qxF "$pkgver" <<<"$kbvers"; then
+	echo "resolve.sh: $kbuild has no version $pkgver for amd64 (has: $(echo $kbvers))" >&2
 	exit 1
 fi
 cat <<EOT

@@ -26,7 +26,10 @@ for t in qemu-system-arm dtc depmod cpio gzip arm-linux-gnueabihf-gcc xz; do
 	command -v $t >/dev/null || die "$t not found (run make setup)"
 done
 [ -x "$planes_tool" ] || die "$planes_tool missing (make build)"
-"$here/fetch.sh" "$@" >/dev/null || die "fetch failed"
+# make vm-test has fetched already (make kernel); alone, fetch what is missing
+for k in "$@"; do
+	[ -s "$vm/$k/env.sh" ] || "$here/fetch.sh" "$k" >/dev/null || die "fetch failed"
+done
 
 # The guest's stress program, static armhf, with the shared headers.
 stress=$vm/zt-stress

@@ -131,6 +131,7 @@ struct zq {
 	uint32_t cap_fourcc;
 	unsigned int sigma;
 	int nbuf;
+	uint32_t seq;			/* expected sequence of the next job */
 	int cap_planes;
 	uint32_t out_bpl, cap_bpl[2], out_size, cap_size[2];
 	struct plane out[NBUF_MAX], cap[NBUF_MAX][2];
@@ -172,6 +173,9 @@ static int zq_open(struct zq *q, const char *dev, int w, int h,
 	f.fmt.pix_mp.width = w;
 	f.fmt.pix_mp.height = h;
 	f.fmt.pix_mp.pixelformat = V4L2_PIX_FMT_GREY;
+	f.fmt.pix_mp.colorspace = V4L2_COLORSPACE_REC709;
+	f.fmt.pix_mp.xfer_func = V4L2_XFER_FUNC_709;
+	f.fmt.pix_mp.quantization = V4L2_QUANTIZATION_FULL_RANGE;
 	if (xioctl(q->fd, VIDIOC_S_FMT, &f)) {
 		failf("S_FMT out: %s", strerror(errno));
 		return -1;
@@ -190,6 +194,14 @@ static int zq_open(struct zq *q, const char *dev, int w, int h,
 	f.fmt.pix_mp.pixelformat = cap_fourcc;
 	if (xioctl(q->fd, VIDIOC_S_FMT, &f)) {
 		failf("S_FMT cap: %s", strerror(errno));
+		return -1;
+	}
+	/* colorimetry propagates from OUTPUT to CAPTURE */
+	if (f.fmt.pix_mp.colorspace != V4L2_COLORSPACE_REC709 ||
+	    f.fmt.pix_mp.xfer_func != V4L2_XFER_FUNC_709 ||
+	    f.fmt.pix_mp.quantization != V4L2_QUANTIZATION_FULL_RANGE) {
+		failf("CAPTURE colorimetry %u/%u/%u not OUTPUT's", f.fmt.pix_mp.colorspace,
+		      f.fmt.pix_mp.xfer_func, f.fmt.pix_mp.quantization);
 		return -1;
 	}
 	q->cap_planes = f.fmt.pix_mp.num_planes;
@@ -272,6 +284,7 @@ static void zq_close(struct zq *q)
 
 static int zq_stream(struct zq *q, int on)
 {
+	q->seq = 0;		/* STREAMON restarts the count */
 	int types[2] = { V4L2_BUF_TYPE_VIDEO_OUTPUT_MPLANE,
 			 V4L2_BUF_TYPE_VIDEO_CAPTURE_MPLANE };
 	int i;
@@ -369,6 +382,7 @@ static int zq_frame(struct zq *q, int idx, unsigned int seed, int *errno_out)
 	struct v4l2_buffer vb;
 	struct pollfd pfd = { q->fd, POLLIN, 0 };
 	int y, err_cap, err_out, r;
+	uint32_t seq_cap;
 
 	make_frame(q->frame, q->w, q->h, seed);
 	for (y = 0; y < q->h; y++)
@@ -393,6 +407,7 @@ static int zq_frame(struct zq *q, int idx, unsigned int seed, int *errno_out)
 		return -1;
 	}
 	err_cap = !!(vb.flags & V4L2_BUF_FLAG_ERROR);
+	seq_cap = vb.sequence;
 	if (!err_cap) {
 		if (vb.timestamp.tv_sec != idx + 1 || vb.timestamp.tv_usec != 1000 * idx) {
 			failf("timestamp not copied: %ld.%06ld", (long)vb.timestamp.tv_sec,
@@ -411,6 +426,12 @@ static int zq_frame(struct zq *q, int idx, unsigned int seed, int *errno_out)
 		return -1;
 	}
 	err_out = !!(vb.flags & V4L2_BUF_FLAG_ERROR);
+	/* one job: both buffers carry the same sequence number */
+	if (vb.sequence != seq_cap || seq_cap != q->seq) {
+		failf("sequence out %u cap %u, want %u", vb.sequence, seq_cap, q->seq);
+		return -1;
+	}
+	q->seq++;
 	if (err_cap != err_out) {
 		failf("only one buffer of the job flagged ERROR");
 		return -1;
@@ -692,6 +713,7 @@ static int run_fault(const char *dev, const char *dbg, const char *kind)
 				write_file(dbg, "finish_late_ms", "0");
 				goto fail;
 			}
+			q.seq++;
 		}
 		write_file(dbg, "finish_late_ms", "0");
 		s1 = read_stat(dbg, "spurious");

@@ -53,6 +53,8 @@ DEV=$(wait_node) || { result load FAIL "no zynqtag video node"; exit 1; }
 PDEV=$(basename "$(readlink -f /sys/class/video4linux/${DEV#/dev/}/device)")
 DBG=/sys/kernel/debug/zynqtag/$PDEV
 result load PASS "$DEV $PDEV"
+cma_free() { sed -n 's/^CmaFree: *\([0-9]*\) kB/\1/p' /proc/meminfo; }
+CMA0=$(cma_free)
 
 # --- v4l2-compliance ---
 # Failures that come only from Debian's v4l-utils (1.22) being older than
@@ -61,7 +63,7 @@ result load PASS "$DEV $PDEV"
 #  - 6.8 turned v4l2_create_buffers.reserved[0] into max_num_buffers, which
 #    the kernel fills in; v4l2-compliance 1.22 still requires it to be 0.
 KNOWN_OLD_UTILS='v4l2-test-buffers.cpp([0-9]*): check_0(crbufs.reserved, sizeof(crbufs.reserved))'
-KNOWN_REASON="v4l-utils $(v4l2-compliance --version 2>/dev/null | sed -n 's/.*version \([0-9.]*\).*/\1/p' | head -n 1) checks v4l2_create_buffers.max_num_buffers (kernel 6.8+) as reserved"
+KNOWN_REASON="v4l-utils $(v4l2-compliance --version 2>/dev/null | sed -n 's/^v4l2-compliance \([0-9.]*\).*/\1/p' | head -n 1) checks v4l2_create_buffers.max_num_buffers (kernel 6.8+) as reserved"
 compliance() { # name need_no_warnings args...
 	n=$1 nowarn=$2
 	shift 2
@@ -178,6 +180,14 @@ else
 	result rmmod-insmod FAIL "$ok of 50 cycles: $(tail -n 2 $OUT/rmmod.log 2>/dev/null | tr '\n' ' ')"
 fi
 PDEV=$(basename "$(readlink -f /sys/class/video4linux/${DEV#/dev/}/device)")
+
+# no DMA memory leaked by all of the above (every handle is closed now)
+CMA1=$(cma_free)
+if [ "$CMA1" = "$CMA0" ]; then
+	result no-leak PASS "CmaFree ${CMA0} kB before and after"
+else
+	result no-leak FAIL "CmaFree ${CMA0} kB before, ${CMA1} kB after"
+fi
 
 # --- hooks of other components: tests/vm/guest.d/*.sh ---
 export ZT_KERNEL=$K ZT_VIDEO=$DEV ZT_VIVID=$VIVID ZT_BIN=/opt/zt/bin ZT_MODULE=$MOD ZT_PDEV=$PDEV
