@@ -14,6 +14,11 @@ add_dependencies(zt-test-detect zynqtag-detect)
 include(GoogleTest)
 gtest_discover_tests(zt-test-detect DISCOVERY_TIMEOUT 60 PROPERTIES LABELS detect)
 
+# rates on zt_render scenes against libapriltag (zt_apriltag_ref)
+add_executable(zt-test-detect-rates test_render_rates.cpp)
+target_link_libraries(zt-test-detect-rates PRIVATE zynqtag zt_apriltag_ref zt_warnings GTest::gtest_main)
+gtest_discover_tests(zt-test-detect-rates DISCOVERY_TIMEOUT 60 PROPERTIES LABELS detect TIMEOUT 600)
+
 # allocation counting replaces the global operator new/malloc: its own program
 add_executable(zt-test-detect-alloc test_alloc.cpp)
 target_link_libraries(zt-test-detect-alloc PRIVATE zynqtag zt_detect_scene zt_warnings GTest::gtest_main)

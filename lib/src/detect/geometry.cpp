@@ -56,10 +56,11 @@ bool refine_side(const GrayView& im, const Vec2& a, const Vec2& b, double sign, 
     // the profile
     const double margin = std::min(0.25 * L, std::max(1.5, 0.06 * L));
     const double span = L - 2 * margin;
-    const int npts = std::clamp(static_cast<int>(span / 0.5) + 1, 2, 400);
+    const int npts = std::clamp(static_cast<int>(span / 0.5) + 1, 2, 400);  // <= kMaxPts
     const int nprof = std::min(kMaxProfile, static_cast<int>(2 * range / kStep) + 1);
     double prof[kMaxProfile];
-    double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+    constexpr int kMaxPts = 400;
+    double pxs[kMaxPts], pys[kMaxPts], pws[kMaxPts];
     int used = 0;
     for (int i = 0; i < npts; i++) {
         const double t = margin + span * (npts == 1 ? 0.5 : static_cast<double>(i) / (npts - 1));
@@ -96,24 +97,49 @@ bool refine_side(const GrayView& im, const Vec2& a, const Vec2& b, double sign, 
             m1 += d * (-range + (k + 0.5) * kStep);
         }
         const double n0 = m1 / m0;
-        const double px = qx + n0 * nx, py = qy + n0 * ny;
-        const double w = m0;
-        sw += w;
-        sx += w * px;
-        sy += w * py;
-        sxx += w * px * px;
-        sxy += w * px * py;
-        syy += w * py * py;
+        pxs[used] = qx + n0 * nx;
+        pys[used] = qy + n0 * ny;
+        pws[used] = m0;
         used++;
     }
-    if (used < 2 || !(sw > 0)) return false;
-    const double mx = sx / sw, my = sy / sw;
-    const double cxx = sxx / sw - mx * mx, cxy = sxy / sw - mx * my, cyy = syy / sw - my * my;
-    const double ang = 0.5 * std::atan2(2 * cxy, cxx - cyy);
-    double dx = std::cos(ang), dy = std::sin(ang);
-    if (dx * ux + dy * uy < 0) {
-        dx = -dx;
-        dy = -dy;
+    // weighted total least squares; then once more without the points far
+    // from the line (noise peaks, a neighbouring edge caught by the window)
+    double mx = 0, my = 0, dx = ux, dy = uy;
+    for (int round = 0; round < 2; round++) {
+        double thr = 1e30;
+        if (round == 1) {
+            double ss = 0, sw0 = 0;
+            for (int i = 0; i < used; i++) {
+                const double r = (pxs[i] - mx) * -dy + (pys[i] - my) * dx;
+                ss += pws[i] * r * r;
+                sw0 += pws[i];
+            }
+            thr = std::max(0.3, 2.5 * std::sqrt(ss / sw0));
+        }
+        double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+        int n = 0;
+        for (int i = 0; i < used; i++) {
+            if (round == 1 && std::fabs((pxs[i] - mx) * -dy + (pys[i] - my) * dx) > thr) continue;
+            const double w = pws[i], px = pxs[i], py = pys[i];
+            sw += w;
+            sx += w * px;
+            sy += w * py;
+            sxx += w * px * px;
+            sxy += w * px * py;
+            syy += w * py * py;
+            n++;
+        }
+        if (n < 2 || !(sw > 0)) return false;
+        mx = sx / sw;
+        my = sy / sw;
+        const double cxx = sxx / sw - mx * mx, cxy = sxy / sw - mx * my, cyy = syy / sw - my * my;
+        const double ang = 0.5 * std::atan2(2 * cxy, cxx - cyy);
+        dx = std::cos(ang);
+        dy = std::sin(ang);
+        if (dx * ux + dy * uy < 0) {
+            dx = -dx;
+            dy = -dy;
+        }
     }
     l0 = {mx - dx, my - dy};
     l1 = {mx + dx, my + dy};
@@ -126,7 +152,7 @@ void refine_quad(const GrayView& im, Vec2 c[4], bool light_inside) {
     const double sign = light_inside ? -1.0 : 1.0;
     double minside = 1e30;
     for (int k = 0; k < 4; k++) minside = std::min(minside, dist(c[k], c[(k + 1) & 3]));
-    for (int pass = 0; pass < 2; pass++) {
+    for (int pass = 0; pass < 3; pass++) {
         const double range = pass == 0 ? 2.0 : 1.25;
         Vec2 l0[4], l1[4];
         bool ok[4];
