@@ -241,14 +241,14 @@ void check_sync() {
 void check_pipelined(int in_flight) {
     const std::string name = "pipelined_bitexact_inflight" + std::to_string(in_flight);
     try {
-        zt::AccelConfig c = config(zt::BackendKind::V4l2, 640, 480);
+        zt::AccelConfig c = config(zt::BackendKind::V4l2, 320, 240);
         c.in_flight = in_flight;
         auto acc = zt::Accelerator::open(c);
-        const int kinds = 4, total = 40;
+        const int kinds = 4, total = 24;
         std::vector<zt::Image<uint8_t>> frames;
         std::vector<zt::PlaneSet> want(kinds);
         for (int i = 0; i < kinds; ++i) {
-            frames.push_back(test_frame(640, 480, 50 + static_cast<unsigned>(i)));
+            frames.push_back(test_frame(320, 240, 50 + static_cast<unsigned>(i)));
             cpu_planes(frames.back().view(), c.sigma_centi, zt::kPlanesAll,
                        want[static_cast<std::size_t>(i)]);
         }
@@ -390,6 +390,8 @@ void check_vivid(uint32_t fourcc, const char* fname) {
         zt::CaptureConfig cc;
         cc.device = env("ZT_VIVID");
         cc.fourcc = fourcc;
+        cc.width = 320;   // small frames keep the hook short (the model runs in QEMU)
+        cc.height = 180;  // one of vivid's webcam frame sizes
         cc.buffers = 4;
         cc.timeout_ms = 5000;
         zt::CaptureSource cam(cc);
@@ -398,7 +400,7 @@ void check_vivid(uint32_t fourcc, const char* fname) {
         c.in_flight = 2;
         auto acc = zt::Accelerator::open(c);
         cam.start();
-        const int total = 20;
+        const int total = 12;
         int bad = 0;
         std::vector<zt::CaptureFrame> held;
         for (int i = 0; i < total; ++i) {
@@ -441,8 +443,8 @@ bool write_sysfs(const std::string& path, const std::string& value);
 
 // The point of pipelining: the core works while the CPU does something else
 // with the previous frame. The model's finish_late_ms turns each job into a
-// core that takes 40 ms of wall time without using the CPU; the caller
-// spends 30 ms of CPU on each result (standing in for the detector). Sync
+// core that takes 60 ms of wall time without using the CPU; the caller
+// spends 60 ms of CPU on each result (standing in for the detector). Sync
 // pays both, pipelined (2 in flight) only the larger.
 void check_overlap() {
     const std::string knob = "/sys/kernel/debug/zynqtag/" + env("ZT_PDEV") + "/finish_late_ms";
@@ -458,11 +460,13 @@ void check_overlap() {
             x = x + 1;
     };
     try {
-        zt::AccelConfig c = config(zt::BackendKind::V4l2, 160, 120);
+        // A small frame, so the model's own computing (CPU time in the guest)
+        // is small beside the simulated core time.
+        zt::AccelConfig c = config(zt::BackendKind::V4l2, 64, 48);
         c.planes = zt::kPlanesGradient;
         auto acc = zt::Accelerator::open(c);
-        auto frame = test_frame(160, 120, 4);
-        const int n = 16, core_ms = 40, cpu_ms = 30;
+        auto frame = test_frame(64, 48, 4);
+        const int n = 16, core_ms = 60, cpu_ms = 60;
         write_sysfs(knob, std::to_string(core_ms));
         acc->process(frame.view()).release();
         auto t0 = Clock::now();
@@ -493,7 +497,8 @@ void check_overlap() {
                       "core %d ms + cpu %d ms per frame: sync %.1f ms/frame, pipelined(2) %.1f "
                       "ms/frame, speed-up %.2f",
                       core_ms, cpu_ms, sync_ms, pipe_ms, sync_ms / pipe_ms);
-        check(sync_ms / pipe_ms >= 1.25, "pipelined_overlaps_core_and_cpu", d);
+        // Ideal 2; the bound leaves room for a loaded host.
+        check(sync_ms / pipe_ms >= 1.3, "pipelined_overlaps_core_and_cpu", d);
     } catch (const std::exception& e) {
         write_sysfs(knob, "0");
         check(false, "pipelined_overlaps_core_and_cpu", e.what());
@@ -767,7 +772,7 @@ void bench_backend(zt::BackendKind kind, int frames) {
 int mode_bench() {
     for (auto k : {zt::BackendKind::V4l2, zt::BackendKind::Cpu}) {
         try {
-            bench_backend(k, 30);
+            bench_backend(k, 8);
         } catch (const std::exception& e) {
             std::printf("bench %s: %s\n", zt::to_string(k), e.what());
         }

@@ -17,6 +17,7 @@ set -u
 bin=${ZT_BIN:-/opt/zt/bin}/zt-vm-accel
 drv=/sys/bus/platform/drivers/zynqtag
 rc=0
+t0=$(date +%s)
 pass() { echo "check $1: PASS ${2:-}"; }
 fail() { echo "check $1: FAIL ${2:-}"; rc=1; }
 
@@ -85,5 +86,5 @@ done
 cat /tmp/zt-sync.log
 [ $i -lt 5 ] && pass bitexact_after_reload || fail bitexact_after_reload
 
-echo "accel hook: rc=$rc"
+echo "accel hook: rc=$rc, $(($(date +%s) - t0)) s"
 exit $rc
