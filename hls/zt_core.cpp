@@ -47,6 +47,19 @@ static_assert(ZT_BLUR_MAX < (1u << 12), "blurred value fits 12 bits");
 #define ZT_SIM_SCRAMBLE(array)
 #endif
 
+// ZT_PROCESS marks each process of the DATAFLOW region. In synthesis (and in
+// Vitis's own csim) it is the plain call. With the project's stand-ins it can
+// also run each process in its own thread over FIFOs of the STREAM pragmas'
+// depths (hls/sim/zt_hls_stream.hpp, zt_core_tb --threaded), which proves those
+// depths deadlock-free.
+#if ZT_HLS_STANDINS && !defined(__SYNTHESIS__)
+#define ZT_PROCESS(call) zt_sim::process([&] { call; })
+#define ZT_DATAFLOW_JOIN() zt_sim::join()
+#else
+#define ZT_PROCESS(call) call
+#define ZT_DATAFLOW_JOIN()
+#endif
+
 namespace {
 
 typedef ap_uint<18> zt_vsum_t;  // vertical 7-tap sum, Q8.10
@@ -393,18 +406,19 @@ void zt_core_dataflow(uint16_t width, uint16_t height, uint32_t pixels, uint32_t
 #pragma HLS STREAM variable = mag_beats depth = 32
 #pragma HLS STREAM variable = theta_beats depth = 32
 
-    read_frame(src, width, height, src_stride, src_beats);
-    unpack_pixels(src_beats, width, pixels, gray);
-    blur_vertical(gray, width, height, pixels, coef01, coef23, vsums);
-    blur_horizontal(vsums, width, height, pixels, coef01, coef23, blurred);
-    gradient_window(blurred, width, height, pixels, centre, grad);
-    pack_blur(centre, width, pixels, blur_beats);
-    polar_stage(grad, pixels, mag_values, theta_values);
-    pack_u16(mag_values, width, pixels, mag_beats);
-    pack_u16(theta_values, width, pixels, theta_beats);
-    write_plane(blur_beats, blur, height, beats_u8, blur_stride, blur_on);
-    write_plane(mag_beats, mag, height, beats_u16, mag_stride, mag_on);
-    write_plane(theta_beats, theta, height, beats_u16, theta_stride, theta_on);
+    ZT_PROCESS(read_frame(src, width, height, src_stride, src_beats));
+    ZT_PROCESS(unpack_pixels(src_beats, width, pixels, gray));
+    ZT_PROCESS(blur_vertical(gray, width, height, pixels, coef01, coef23, vsums));
+    ZT_PROCESS(blur_horizontal(vsums, width, height, pixels, coef01, coef23, blurred));
+    ZT_PROCESS(gradient_window(blurred, width, height, pixels, centre, grad));
+    ZT_PROCESS(pack_blur(centre, width, pixels, blur_beats));
+    ZT_PROCESS(polar_stage(grad, pixels, mag_values, theta_values));
+    ZT_PROCESS(pack_u16(mag_values, width, pixels, mag_beats));
+    ZT_PROCESS(pack_u16(theta_values, width, pixels, theta_beats));
+    ZT_PROCESS(write_plane(blur_beats, blur, height, beats_u8, blur_stride, blur_on));
+    ZT_PROCESS(write_plane(mag_beats, mag, height, beats_u16, mag_stride, mag_on));
+    ZT_PROCESS(write_plane(theta_beats, theta, height, beats_u16, theta_stride, theta_on));
+    ZT_DATAFLOW_JOIN();
 
 #ifndef __SYNTHESIS__
     expect_drained(src_beats, "src_beats");

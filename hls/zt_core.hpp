@@ -14,9 +14,11 @@
 #if defined(__SYNTHESIS__) || __has_include(<hls_stream.h>)
 #include <ap_int.h>
 #include <hls_stream.h>
+#define ZT_HLS_STANDINS 0
 #else
 #include "sim/zt_ap_uint.hpp"
 #include "sim/zt_hls_stream.hpp"
+#define ZT_HLS_STANDINS 1
 #endif
 
 #include "zt_core_config.hpp"

@@ -34,15 +34,25 @@ add_executable(zt_hls_csim zt_core_tb.cpp)
 target_link_libraries(zt_hls_csim PRIVATE zt_hls_core zynqtag zt_render apriltag::apriltag
                       zt_warnings zt_hls_pragmas)
 target_compile_options(zt_hls_csim PRIVATE -O2)
-target_compile_definitions(zt_hls_csim PRIVATE ZT_TB_RENDER=1)
+target_compile_definitions(zt_hls_csim PRIVATE ZT_TB_RENDER=1
+                           ZT_HLS_SOURCE="${PROJECT_SOURCE_DIR}/hls/zt_core.cpp")
 
 # Two entries so ctest -j2 runs the two 2048x2048 frames beside the rest.
 add_test(NAME hls.csim COMMAND zt_hls_csim --skip max)
 add_test(NAME hls.csim_max_frame COMMAND zt_hls_csim --only max)
 # The co-simulation set (what run_hls.tcl's cosim runs), as C simulation.
 add_test(NAME hls.csim_cosim_set COMMAND zt_hls_csim --quick)
-set_tests_properties(hls.csim hls.csim_max_frame hls.csim_cosim_set
-  PROPERTIES LABELS hls TIMEOUT 900)
+# DATAFLOW with every process in its own thread over FIFOs of the STREAM
+# pragmas' depths (deadlock detector armed): the depths are proven sufficient.
+# And with every FIFO 1 deep: the process graph needs no depth at all.
+add_test(NAME hls.csim_threaded COMMAND zt_hls_csim --threaded --quick)
+add_test(NAME hls.csim_threaded_640x480
+  COMMAND zt_hls_csim --threaded --only "scene 640x480 sigma" --only "render 640x480")
+add_test(NAME hls.csim_fifo_depth_1
+  COMMAND zt_hls_csim --fifo-depth 1 --only "random 23x19" --only "random 97x61"
+          --only "planes 5 canary" --only "impulses")
+set_tests_properties(hls.csim hls.csim_max_frame hls.csim_cosim_set hls.csim_threaded
+  hls.csim_threaded_640x480 hls.csim_fifo_depth_1 PROPERTIES LABELS hls TIMEOUT 900)
 
 # The stand-ins behave as the Xilinx types in what the core relies on.
 add_executable(zt_hls_standin_test standin_test.cpp)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -71,4 +72,75 @@ TEST(Core, RefusedFrameTouchesNothing) {
     zt_core(8, 8, 8, 8, 16, 16, 1024, 0, ZT_REG_PLANES_ALL, src, out, out, out);  // width 8
     for (const auto& b : out)
         EXPECT_EQ(b.to_uint64(), uint64_t{0xa5a5a5a5a5a5a5a5});
+}
+
+// The threaded DATAFLOW mode: bounded FIFOs, and a deadlock detector that
+// must fire on a region that needs more depth than it has, and stay quiet on
+// one that has enough.
+namespace {
+
+struct ThreadedMode {
+    explicit ThreadedMode(std::map<std::string, std::size_t> depths) {
+        zt_sim::config().threaded = true;
+        zt_sim::config().depths = std::move(depths);
+    }
+    ~ThreadedMode() { zt_sim::config() = zt_sim::Config(); }
+};
+
+// A reconvergent pair: the producer writes 8 to `a`, then 8 to `b`; the
+// consumer alternates b, a. It needs `a` 8 deep.
+void reconvergent_region() {
+    hls::stream<int> a("a"), b("b");
+    int sum = 0;
+    zt_sim::process([&] {
+        for (int i = 0; i < 8; ++i)
+            a.write(i);
+        for (int i = 0; i < 8; ++i)
+            b.write(i);
+    });
+    zt_sim::process([&] {
+        for (int i = 0; i < 8; ++i)
+            sum += b.read() + a.read();
+    });
+    zt_sim::join();
+    EXPECT_EQ(sum, 56);
+}
+
+}  // namespace
+
+TEST(ThreadedDataflow, EnoughDepthCompletes) {
+    ThreadedMode mode({{"a", 8}, {"b", 2}});
+    EXPECT_NO_THROW(reconvergent_region());
+}
+
+TEST(ThreadedDataflow, TooLittleDepthIsReportedAsDeadlock) {
+    ThreadedMode mode({{"a", 2}, {"b", 2}});
+    try {
+        reconvergent_region();
+        FAIL() << "a region that needs `a` 8 deep completed with depth 2";
+    } catch (const std::runtime_error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("DATAFLOW deadlock"), std::string::npos) << what;
+        EXPECT_NE(what.find("a=2/2"), std::string::npos) << what;
+        EXPECT_NE(what.find("b=0/2"), std::string::npos) << what;
+    }
+}
+
+TEST(ThreadedDataflow, ConsumerReadingMoreThanProducedIsReported) {
+    ThreadedMode mode({{"s", 4}});
+    hls::stream<int> s("s");
+    zt_sim::process([&] {
+        for (int i = 0; i < 5; ++i)
+            s.write(i);
+    });
+    zt_sim::process([&] {
+        for (int i = 0; i < 6; ++i)
+            s.read();
+    });
+    EXPECT_THROW(zt_sim::join(), std::runtime_error);
+}
+
+TEST(ThreadedDataflow, StreamWithoutDepthPragmaIsRefused) {
+    ThreadedMode mode({{"known", 2}});
+    EXPECT_THROW(hls::stream<int>("unknown"), std::logic_error);
 }

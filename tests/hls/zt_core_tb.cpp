@@ -18,10 +18,16 @@
 //    before and after the plane, still hold the canary;
 //  - a disabled plane, and every plane of a refused frame, is untouched.
 //
-// Usage: zt_core_tb [--quick] [--only SUBSTR] [--skip SUBSTR] [--list]
+// Usage: zt_core_tb [--quick] [--threaded] [--fifo-depth N] [--pragmas FILE]
+//                   [--only SUBSTR] [--skip SUBSTR] [--list]
 //   --quick  small frames only, for C/RTL co-simulation: every plane fits the
 //            m_axi depth of ZT_HLS_COSIM_DEPTH_BEATS beats, every buffer is at
 //            least that large, and no pointer is null.
+//   --threaded    run every DATAFLOW process in its own thread over FIFOs as
+//                 deep as the STREAM pragmas of hls/zt_core.cpp say (read from
+//                 --pragmas FILE, by default the source this was built from):
+//                 a frame that completes proves those depths deadlock-free.
+//   --fifo-depth N  threaded, with every FIFO N deep instead.
 // Exit status 0 only if every selected case passed and at least one ran.
 #include <apriltag.h>
 #include <tag36h11.h>
@@ -33,7 +39,11 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <fstream>
 #include <functional>
+#include <map>
+#include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -54,6 +64,39 @@
 #endif
 
 namespace {
+
+// The threaded DATAFLOW mode exists only with the project's stand-ins.
+#if ZT_HLS_STANDINS
+void zt_sim_threaded(bool on) {
+    zt_sim::config().threaded = on;
+}
+void zt_sim_forced_depth(std::size_t d) {
+    zt_sim::config().forced_depth = d;
+}
+bool zt_sim_is_threaded() {
+    return zt_sim::config().threaded;
+}
+bool zt_sim_forced() {
+    return zt_sim::config().forced_depth != 0;
+}
+void zt_sim_set_depths(const std::map<std::string, std::size_t>& d) {
+    zt_sim::config().depths = d;
+}
+#else
+void zt_sim_threaded(bool) {
+    throw std::runtime_error("--threaded needs the project's stand-ins");
+}
+void zt_sim_forced_depth(std::size_t) {
+    zt_sim_threaded(true);
+}
+bool zt_sim_is_threaded() {
+    return false;
+}
+bool zt_sim_forced() {
+    return false;
+}
+void zt_sim_set_depths(const std::map<std::string, std::size_t>&) {}
+#endif
 
 // ---------------------------------------------------------------------------
 // Deterministic random numbers (xorshift64*), identical on every host.
@@ -753,11 +796,35 @@ std::vector<Case> all_cases(const TagBitmaps& tags) {
     return cases;
 }
 
+// The STREAM pragmas' depths, by stream name.
+std::map<std::string, std::size_t> stream_depths(const std::string& path) {
+    std::ifstream f(path);
+    if (!f)
+        throw std::runtime_error("cannot read " + path + " for its STREAM pragmas");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    const std::string src = ss.str();
+    const std::regex re(
+        "#pragma\\s+HLS\\s+STREAM\\s+variable\\s*=\\s*(\\w+)\\s+depth\\s*=\\s*(\\d+)");
+    std::map<std::string, std::size_t> depths;
+    for (auto it = std::sregex_iterator(src.begin(), src.end(), re); it != std::sregex_iterator();
+         ++it)
+        depths[(*it)[1]] = std::stoul((*it)[2]);
+    if (depths.empty())
+        throw std::runtime_error(path + " has no STREAM pragma");
+    return depths;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     bool quick = false, list = false;
     std::vector<std::string> only, skip;
+#ifdef ZT_HLS_SOURCE
+    std::string pragmas = ZT_HLS_SOURCE;
+#else
+    std::string pragmas;
+#endif
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--quick") {
@@ -765,15 +832,31 @@ int main(int argc, char** argv) {
             g_min_beats = ZT_HLS_COSIM_DEPTH_BEATS;
         } else if (a == "--list") {
             list = true;
+        } else if (a == "--threaded") {
+            zt_sim_threaded(true);
+        } else if (a == "--fifo-depth" && i + 1 < argc) {
+            zt_sim_threaded(true);
+            zt_sim_forced_depth(std::stoul(argv[++i]));
+        } else if (a == "--pragmas" && i + 1 < argc) {
+            pragmas = argv[++i];
         } else if ((a == "--only" || a == "--skip") && i + 1 < argc) {
             (a == "--only" ? only : skip).push_back(argv[++i]);
         } else {
-            std::fprintf(stderr, "usage: %s [--quick] [--only SUBSTR] [--skip SUBSTR] [--list]\n",
+            std::fprintf(stderr,
+                         "usage: %s [--quick] [--threaded] [--fifo-depth N] [--pragmas FILE] "
+                         "[--only SUBSTR] [--skip SUBSTR] [--list]\n",
                          argv[0]);
             return 2;
         }
     }
     try {
+        if (zt_sim_is_threaded()) {
+            if (pragmas.empty())
+                throw std::runtime_error("--threaded needs --pragmas hls/zt_core.cpp");
+            zt_sim_set_depths(stream_depths(pragmas));
+            std::printf("threaded DATAFLOW: FIFO depths from %s%s\n", pragmas.c_str(),
+                        zt_sim_forced() ? " overridden by --fifo-depth" : "");
+        }
         TagBitmaps tags;
         const std::vector<Case> cases = all_cases(tags);
         int run = 0, failed = 0;
