@@ -9,17 +9,17 @@ add_executable(test_pose_thesis test_pose_thesis.cpp)
 target_link_libraries(test_pose_thesis PRIVATE zt_pose_eval GTest::gtest_main zt_warnings)
 target_compile_definitions(test_pose_thesis PRIVATE
   ZT_THESIS_CASES="${CMAKE_CURRENT_SOURCE_DIR}/thesis_cases.txt")
-gtest_discover_tests(test_pose_thesis DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_pose_thesis DISCOVERY_TIMEOUT 60 PROPERTIES LABELS pose)
 
 add_executable(test_pose_unit test_pose_unit.cpp)
 target_link_libraries(test_pose_unit PRIVATE zynqtag opencv_core opencv_calib3d GTest::gtest_main
   zt_warnings)
 target_include_directories(test_pose_unit PRIVATE ${OpenCV_INCLUDE_DIRS})
-gtest_discover_tests(test_pose_unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_pose_unit DISCOVERY_TIMEOUT 60 PROPERTIES LABELS pose)
 
 add_executable(test_pose_random test_pose_random.cpp)
 target_link_libraries(test_pose_random PRIVATE zt_pose_eval GTest::gtest_main zt_warnings)
-gtest_discover_tests(test_pose_random DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(test_pose_random DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS pose)
 
 add_executable(test_pose_cli test_pose_cli.cpp)
 target_link_libraries(test_pose_cli PRIVATE opencv_core GTest::gtest_main zt_warnings)
@@ -27,4 +27,4 @@ target_include_directories(test_pose_cli PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(test_pose_cli PRIVATE ZT_RENDER_BIN="$<TARGET_FILE:zynqtag-render>"
   ZT_DETECT_BIN="$<TARGET_FILE:zynqtag-detect>")
 add_dependencies(test_pose_cli zynqtag-render zynqtag-detect)
-gtest_discover_tests(test_pose_cli DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_pose_cli DISCOVERY_TIMEOUT 60 PROPERTIES LABELS pose)

@@ -6,7 +6,7 @@ add_executable(test_render test_render_truth.cpp test_render_exact.cpp)
 target_link_libraries(test_render PRIVATE zt_apriltag_ref opencv_calib3d GTest::gtest_main
   zt_warnings)
 include(GoogleTest)
-gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)
 
 # The program itself, with every effect on; and a bad option must fail.
 add_test(NAME render_cli COMMAND zynqtag-render -o ${CMAKE_CURRENT_BINARY_DIR}/cli.png
@@ -16,3 +16,4 @@ add_test(NAME render_cli COMMAND zynqtag-render -o ${CMAKE_CURRENT_BINARY_DIR}/c
 add_test(NAME render_cli_bad_option COMMAND zynqtag-render -o ${CMAKE_CURRENT_BINARY_DIR}/bad.png
   --tag nofamily,1,0.1,0,0,1)
 set_tests_properties(render_cli_bad_option PROPERTIES WILL_FAIL TRUE)
+set_tests_properties(render_cli render_cli_bad_option PROPERTIES LABELS render)
