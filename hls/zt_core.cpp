@@ -462,18 +462,20 @@ void zt_core(uint32_t width, uint32_t height, uint32_t src_stride, uint32_t blur
 #pragma HLS INTERFACE mode = s_axilite port = blur bundle = control offset = 0x60
 #pragma HLS INTERFACE mode = s_axilite port = mag bundle = control offset = 0x68
 #pragma HLS INTERFACE mode = s_axilite port = theta bundle = control offset = 0x70
-#pragma HLS INTERFACE mode = m_axi port = src bundle = gmem_src offset = slave depth = \
-    65536 max_read_burst_length = 16 num_read_outstanding = 8 max_write_burst_length = \
-        2 num_write_outstanding = 1
-#pragma HLS INTERFACE mode = m_axi port = blur bundle = gmem_blur offset = slave depth = \
-    65536 max_write_burst_length = 16 num_write_outstanding = 8 max_read_burst_length =  \
-        2 num_read_outstanding = 1
-#pragma HLS INTERFACE mode = m_axi port = mag bundle = gmem_mag offset = slave depth =  \
-    65536 max_write_burst_length = 16 num_write_outstanding = 8 max_read_burst_length = \
-        2 num_read_outstanding = 1
-#pragma HLS INTERFACE mode = m_axi port = theta bundle = gmem_theta offset = slave depth = \
-    65536 max_write_burst_length = 16 num_write_outstanding = 8 max_read_burst_length =    \
-        2 num_read_outstanding = 1
+    // clang-format off
+#pragma HLS INTERFACE mode = m_axi port = src bundle = gmem_src offset = slave depth = 65536 \
+    max_read_burst_length = 16 num_read_outstanding = 8 \
+    max_write_burst_length = 2 num_write_outstanding = 1
+#pragma HLS INTERFACE mode = m_axi port = blur bundle = gmem_blur offset = slave depth = 65536 \
+    max_write_burst_length = 16 num_write_outstanding = 8 \
+    max_read_burst_length = 2 num_read_outstanding = 1
+#pragma HLS INTERFACE mode = m_axi port = mag bundle = gmem_mag offset = slave depth = 65536 \
+    max_write_burst_length = 16 num_write_outstanding = 8 \
+    max_read_burst_length = 2 num_read_outstanding = 1
+#pragma HLS INTERFACE mode = m_axi port = theta bundle = gmem_theta offset = slave depth = 65536 \
+    max_write_burst_length = 16 num_write_outstanding = 8 \
+    max_read_burst_length = 2 num_read_outstanding = 1
+    // clang-format on
 
     if (!zt_core_args_valid(width, height, src_stride, blur_stride, mag_stride, theta_stride,
                             coef01, coef23, planes))
