@@ -213,12 +213,14 @@ class V4l2Backend final : public Backend {
                          "contiguous): copying it");
             return;
         }
+        // busy counts the OUTPUT queues holding the index (one per context).
         ++imp.busy;
         ctx_[0].out_index[slot] = imp.index;
         for (int c = 1; c < nctx_; ++c) {
             if (int r2 = qbuf_output(ctx_[c], in.fd, size, imp.index, in.offset); r2 < 0)
                 ctx_[c].node.fail("VIDIOC_QBUF(OUTPUT, DMABUF fd " + std::to_string(in.fd) + ")",
                                   -r2);
+            ++imp.busy;
             ctx_[c].out_index[slot] = imp.index;
         }
         queue_captures(slot);
@@ -540,10 +542,9 @@ class V4l2Backend final : public Backend {
                 --x.out_queued;
                 if (b.index < 2 * kMaxSlots)
                     x.out_busy[b.index] = false;
-                if (c == 0)
-                    for (auto& imp : imports_)
-                        if (imp.index == static_cast<int>(b.index) && imp.busy > 0)
-                            --imp.busy;
+                for (auto& imp : imports_)
+                    if (imp.index == static_cast<int>(b.index) && imp.busy > 0)
+                        --imp.busy;
             }
         }
     }
