@@ -21,6 +21,8 @@ PACKAGES=(
   bc bison flex libssl-dev libelf-dev kmod cpio xz-utils
   sparse linux-source qemu-system-arm
   # (the amd64 linux-kbuild matching each armhf kernel is added below)
+  # HLS: the Tcl flows' dry run (tclsh) in make test; Vitis/Vivado are the user's
+  tcl
   # device tree: dtc and dt-schema (dt-doc-validate, dt-validate)
   device-tree-compiler dt-schema python3-yaml
 )
