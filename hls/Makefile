@@ -34,7 +34,7 @@ BITBIN   := $(OUT_ABS)/$(NAME).bit.bin
 HLS_SRC  := zt_core.cpp zt_core.hpp zt_core_config.hpp run_hls.tcl \
             ../include/zynqtag/pixel.h ../include/zynqtag/regs.h
 
-.PHONY: all ip cosim bitstream csim need-vitis need-bitstream-tools clean help
+.PHONY: all ip cosim bitstream csim need-vitis need-bitstream-tools need-tb clean help
 all: help
 
 help:
@@ -68,20 +68,30 @@ need-bitstream-tools:
 # the same Tcl.
 VITIS_HLS := $(if $(shell command -v vitis_hls 2>/dev/null),vitis_hls -f,vitis-run --mode hls --tcl)
 
-ip: need-vitis $(IP_STAMP)
+# Vitis's csim builds the testbench, which needs libapriltag's headers.
+APRILTAG_INC ?= /usr/include/apriltag
+need-tb:
+	@if { [ "$(CSIM)" = 1 ] || [ "$(TB)" = 1 ]; } && [ ! -f "$(APRILTAG_INC)/apriltag.h" ]; then \
+	  echo "make -C hls: csim and cosim build the testbench, which needs libapriltag's headers in"; \
+	  echo "  $(APRILTAG_INC) (Debian: apt-get install libapriltag-dev; elsewhere APRILTAG_INC=...),"; \
+	  echo "  or run ip with CSIM=0 (the same C simulation runs in make test)."; \
+	  exit 1; fi
+
+ip: need-vitis need-tb $(IP_STAMP)
 
 $(IP_STAMP): $(HLS_SRC) ../tests/hls/zt_core_tb.cpp
-	ZT_BOARD=$(BOARD) ZT_CLOCK_MHZ=$(CLOCK_MHZ) ZT_OUT=$(OUT_ABS) CSIM=$(CSIM) CSYNTH=1 \
+	ZT_APRILTAG_INC=$(APRILTAG_INC) ZT_BOARD=$(BOARD) ZT_CLOCK_MHZ=$(CLOCK_MHZ) ZT_OUT=$(OUT_ABS) CSIM=$(CSIM) CSYNTH=1 \
 	  COSIM=0 EXPORT=1 $(VITIS_HLS) run_hls.tcl
 	@test -f $@ || { echo "make -C hls ip: Vitis HLS finished without exporting $@"; exit 1; }
 
-cosim: need-vitis
-	ZT_BOARD=$(BOARD) ZT_CLOCK_MHZ=$(CLOCK_MHZ) ZT_OUT=$(OUT_ABS) CSIM=$(CSIM) CSYNTH=1 \
+cosim: TB = 1
+cosim: need-vitis need-tb
+	ZT_APRILTAG_INC=$(APRILTAG_INC) ZT_BOARD=$(BOARD) ZT_CLOCK_MHZ=$(CLOCK_MHZ) ZT_OUT=$(OUT_ABS) CSIM=$(CSIM) CSYNTH=1 \
 	  COSIM=1 EXPORT=1 $(VITIS_HLS) run_hls.tcl
 
 # --- Vivado + bootgen -------------------------------------------------------------
 # All three tools are checked before the (long) HLS run starts.
-bitstream: need-bitstream-tools $(BITBIN)
+bitstream: need-bitstream-tools need-tb $(BITBIN)
 
 $(BIT): $(IP_STAMP) vivado/zt_bd.tcl vivado/build_bitstream.tcl
 	ZT_BOARD=$(BOARD) ZT_CLOCK_MHZ=$(CLOCK_MHZ) ZT_IP_DIR=$(IP_DIR) ZT_OUT=$(OUT_ABS) \
