@@ -77,16 +77,20 @@ Matrix3d homography(const std::vector<Vector2d>& P, const std::vector<Vector2d>&
         return T;
     };
     const Matrix3d T1 = norm_T(P), T2 = norm_T(p);
-    const int n = static_cast<int>(P.size());
-    Eigen::MatrixXd A(2 * n, 9);
-    for (int i = 0; i < n; ++i) {
-        const Vector3d a = T1 * P[static_cast<std::size_t>(i)].homogeneous();
-        const Vector3d b = T2 * p[static_cast<std::size_t>(i)].homogeneous();
-        A.row(2 * i) << 0, 0, 0, -a.x(), -a.y(), -1, b.y() * a.x(), b.y() * a.y(), b.y();
-        A.row(2 * i + 1) << a.x(), a.y(), 1, 0, 0, 0, -b.x() * a.x(), -b.x() * a.y(), -b.x();
+    // The DLT's null vector as the smallest eigenvector of A^T A, accumulated
+    // row by row in a fixed 9 x 9 (the points are normalized, so squaring the
+    // condition number costs nothing that matters here).
+    Eigen::Matrix<double, 9, 9> AtA = Eigen::Matrix<double, 9, 9>::Zero();
+    for (std::size_t i = 0; i < P.size(); ++i) {
+        const Vector3d a = T1 * P[i].homogeneous();
+        const Vector3d b = T2 * p[i].homogeneous();
+        Eigen::Matrix<double, 9, 1> r1, r2;
+        r1 << 0, 0, 0, -a.x(), -a.y(), -1, b.y() * a.x(), b.y() * a.y(), b.y();
+        r2 << a.x(), a.y(), 1, 0, 0, 0, -b.x() * a.x(), -b.x() * a.y(), -b.x();
+        AtA.noalias() += r1 * r1.transpose() + r2 * r2.transpose();
     }
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
-    const Eigen::VectorXd h = svd.matrixV().col(8);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> es(AtA);
+    const Eigen::Matrix<double, 9, 1> h = es.eigenvectors().col(0);
     Matrix3d Hn;
     Hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
     return T2.inverse() * Hn * T1;
@@ -161,14 +165,18 @@ struct Problem {
     std::vector<Vector2d> xn;  // observations, undistorted normalized
 };
 
-// Residuals (pixels) and their Jacobian w.r.t. (w, t). False if a point is
-// not in front of the camera.
-bool residuals(const Problem& pb, const Matrix3d& R, const Vector3d& t, Eigen::VectorXd& r,
-               Eigen::MatrixXd* J) {
+// Sum of squared residuals (pixels) and, when H and g are given, the
+// Gauss-Newton normal equations J^T J and J^T r with respect to (w, t),
+// accumulated point by point (no heap). False if a point is not in front of
+// the camera.
+bool evaluate(const Problem& pb, const Matrix3d& R, const Vector3d& t, double& cost, Mat6* H,
+              Vec6* g) {
+    cost = 0;
+    if (H) {
+        H->setZero();
+        g->setZero();
+    }
     const std::size_t n = pb.X.size();
-    r.resize(static_cast<Eigen::Index>(2 * n));
-    if (J)
-        J->resize(static_cast<Eigen::Index>(2 * n), 6);
     for (std::size_t i = 0; i < n; ++i) {
         const Vector3d RX = R * pb.X[i];
         const Vector3d Xc = RX + t;
@@ -178,10 +186,9 @@ bool residuals(const Problem& pb, const Matrix3d& R, const Vector3d& t, Eigen::V
         const double x = Xc.x() * iz, y = Xc.y() * iz;
         double u, v;
         pb.cam.project(x, y, u, v);
-        const Eigen::Index row = static_cast<Eigen::Index>(2 * i);
-        r(row) = u - pb.m[i].x();
-        r(row + 1) = v - pb.m[i].y();
-        if (J) {
+        const Eigen::Vector2d r(u - pb.m[i].x(), v - pb.m[i].y());
+        cost += r.squaredNorm();
+        if (H) {
             double Jd[4];
             pb.cam.distort_jacobian(x, y, Jd);
             Eigen::Matrix<double, 2, 3> dproj;  // d(x, y) / d Xc
@@ -191,8 +198,11 @@ bool residuals(const Problem& pb, const Matrix3d& R, const Vector3d& t, Eigen::V
             const Eigen::Matrix<double, 2, 3> duv = K * dproj;
             Matrix3d skew;  // d Xc / d w = -[RX]x
             skew << 0, RX.z(), -RX.y(), -RX.z(), 0, RX.x(), RX.y(), -RX.x(), 0;
-            J->block<2, 3>(row, 0) = duv * skew;
-            J->block<2, 3>(row, 3) = duv;
+            Eigen::Matrix<double, 2, 6> J;
+            J.leftCols<3>() = duv * skew;
+            J.rightCols<3>() = duv;
+            H->noalias() += J.transpose() * J;
+            g->noalias() += J.transpose() * r;
         }
     }
     return true;
@@ -207,27 +217,25 @@ struct Solution {
 };
 
 double rms_of(const Problem& pb, const Matrix3d& R, const Vector3d& t) {
-    Eigen::VectorXd r;
-    if (!residuals(pb, R, t, r, nullptr))
+    double cost;
+    if (!evaluate(pb, R, t, cost, nullptr, nullptr))
         return kInf;
-    return std::sqrt(r.squaredNorm() / static_cast<double>(pb.X.size()));
+    return std::sqrt(cost / static_cast<double>(pb.X.size()));
 }
 
 Solution refine(const Problem& pb, Matrix3d R, Vector3d t, const PoseOptions& opt) {
     Solution s;
-    Eigen::VectorXd r;
-    Eigen::MatrixXd J;
-    if (!residuals(pb, R, t, r, &J)) {
+    Mat6 H;
+    Vec6 g;
+    double cost;
+    if (!evaluate(pb, R, t, cost, &H, &g)) {
         s.R = R;
         s.t = t;
         return s;
     }
-    double cost = r.squaredNorm();
     double lambda = 1e-3;
     int it = 0;
     for (; opt.refine && it < opt.max_iterations; ++it) {
-        const Mat6 H = J.transpose() * J;
-        const Vec6 g = J.transpose() * r;
         bool accepted = false;
         while (lambda < 1e12) {
             Mat6 A = H;
@@ -236,16 +244,15 @@ Solution refine(const Problem& pb, Matrix3d R, Vector3d t, const PoseOptions& op
             const Vec6 d = -A.ldlt().solve(g);
             const Matrix3d R2 = exp_so3(d.head<3>()) * R;
             const Vector3d t2 = t + d.tail<3>();
-            Eigen::VectorXd r2;
-            if (residuals(pb, R2, t2, r2, nullptr) && r2.squaredNorm() < cost) {
-                const double gain = cost - r2.squaredNorm();
-                R = orthonormalize(R2);
+            double cost2;
+            if (evaluate(pb, R2, t2, cost2, nullptr, nullptr) && cost2 < cost) {
+                const double gain = cost - cost2;
+                R = Eigen::Quaterniond(R2).normalized().toRotationMatrix();
                 t = t2;
                 lambda = std::max(lambda / 10, 1e-12);
                 accepted = true;
-                residuals(pb, R, t, r, &J);
                 const double old = cost;
-                cost = r.squaredNorm();
+                evaluate(pb, R, t, cost, &H, &g);
                 if (gain <= 1e-12 * old || d.norm() < 1e-12 * (1 + t.norm()))
                     it = opt.max_iterations;  // converged
                 break;
@@ -259,7 +266,7 @@ Solution refine(const Problem& pb, Matrix3d R, Vector3d t, const PoseOptions& op
     s.t = t;
     s.rms = std::sqrt(cost / static_cast<double>(pb.X.size()));
     s.iters = std::min(it, opt.max_iterations);
-    s.JtJ = J.transpose() * J;
+    s.JtJ = H;
     return s;
 }
 
