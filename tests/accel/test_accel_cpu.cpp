@@ -15,6 +15,7 @@
 
 #include <zynqtag/accel.hpp>
 #include <zynqtag/cpu_planes.hpp>
+#include <zynqtag/dmabuf.hpp>
 #include <zynqtag/error.hpp>
 
 namespace {
@@ -295,6 +296,31 @@ TEST(AccelV4l2OnHost, DiscoveryAndNodeErrorsNameDeviceAndIoctl) {
         c.backend = BackendKind::V4l2;
         EXPECT_THROW(Accelerator::open(c), zt::DeviceError);
     }
+}
+
+TEST(AccelCpu, OutputOutlivesItsAccelerator) {
+    auto acc = Accelerator::open(cpu_config(64, 48));
+    auto f = random_frame(64, 48, 12);
+    const auto want = reference(f.view(), acc->config().sigma_centi);
+    zt::Output o = acc->process(f.view());
+    acc.reset();  // the Output keeps the backend (and its buffers) alive
+    EXPECT_TRUE(same_planes(o.planes(), want));
+    o.release();
+    EXPECT_FALSE(o.valid());
+}
+
+TEST(Allocators, MissingDevicesGiveClearErrors) {
+    if (zt::DrmDumbAllocator::find("vgem").empty()) {
+        const std::string m = message_of<zt::DeviceError>([] { zt::DrmDumbAllocator a; });
+        EXPECT_NE(m.find("no DRM device with driver 'vgem'"), std::string::npos) << m;
+    }
+    const std::string m2 =
+        message_of<zt::DeviceError>([] { zt::DmaHeapAllocator a("no-such-heap"); });
+    EXPECT_NE(m2.find("/dev/dma_heap/no-such-heap: open"), std::string::npos) << m2;
+    EXPECT_NE(m2.find(std::strerror(ENOENT)), std::string::npos) << m2;
+    const std::string m3 = message_of<zt::DeviceError>([] { zt::DrmDumbAllocator a("/dev/null"); });
+    EXPECT_NE(m3.find("/dev/null: DRM_IOCTL_VERSION"), std::string::npos) << m3;
+    EXPECT_THROW(zt::DmabufMap(-1, 4096, zt::DmabufMap::kRead), zt::DeviceError);
 }
 
 TEST(AccelBackendNames, RoundTrip) {

@@ -89,7 +89,9 @@ class Backend;
 }
 
 // A completed frame. Move-only; its buffers return to the accelerator when it
-// is destroyed or release()d. Its plane views and fds are valid until then.
+// is destroyed or release()d. Its plane views and fds are valid until then,
+// even if the Accelerator itself is destroyed first (the Output keeps the
+// backend alive).
 class Output {
   public:
     Output() = default;
@@ -114,7 +116,7 @@ class Output {
 
   private:
     friend class detail::Backend;
-    detail::Backend* backend_ = nullptr;
+    std::shared_ptr<detail::Backend> backend_;
     int slot_ = -1;
     uint64_t cookie_ = 0;
     uint32_t sequence_ = 0;
@@ -161,8 +163,8 @@ class Accelerator {
     AccelStats stats() const;
 
   private:
-    explicit Accelerator(std::unique_ptr<detail::Backend> backend);
-    std::unique_ptr<detail::Backend> backend_;
+    explicit Accelerator(std::shared_ptr<detail::Backend> backend);
+    std::shared_ptr<detail::Backend> backend_;
 };
 
 }  // namespace zt

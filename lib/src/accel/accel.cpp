@@ -49,13 +49,13 @@ Output::Output(Output&& o) noexcept
 Output& Output::operator=(Output&& o) noexcept {
     if (this != &o) {
         release();
-        backend_ = o.backend_;
+        backend_ = std::move(o.backend_);
         slot_ = o.slot_;
         cookie_ = o.cookie_;
         sequence_ = o.sequence_;
         planes_ = o.planes_;
         std::memcpy(fds_, o.fds_, sizeof fds_);
-        o.backend_ = nullptr;
+        o.backend_.reset();
         o.slot_ = -1;
     }
     return *this;
@@ -68,7 +68,7 @@ Output::~Output() {
 void Output::release() {
     if (backend_)
         backend_->release(slot_);
-    backend_ = nullptr;
+    backend_.reset();
     slot_ = -1;
     planes_ = {};
 }
@@ -210,7 +210,7 @@ bool Backend::dequeue(int timeout_ms, Output& out) {
     slots_[static_cast<std::size_t>(slot)] = Slot::Held;
     ++stats_.frames;
     out.release();
-    out.backend_ = this;
+    out.backend_ = shared_from_this();
     out.slot_ = slot;
     out.cookie_ = cookies_[static_cast<std::size_t>(slot)];
     out.sequence_ = seq;
@@ -241,7 +241,7 @@ void Backend::process_into(const GrayView& in, const PlanesOut& out) {
 
 // ---------------------------------------------------------------- Accelerator
 
-Accelerator::Accelerator(std::unique_ptr<detail::Backend> backend) : backend_(std::move(backend)) {}
+Accelerator::Accelerator(std::shared_ptr<detail::Backend> backend) : backend_(std::move(backend)) {}
 Accelerator::~Accelerator() = default;
 
 std::unique_ptr<Accelerator> Accelerator::open(const AccelConfig& config) {
@@ -303,7 +303,8 @@ std::unique_ptr<Accelerator> Accelerator::open(const AccelConfig& config) {
             break;
         }
     }
-    return std::unique_ptr<Accelerator>(new Accelerator(std::move(b)));
+    return std::unique_ptr<Accelerator>(
+        new Accelerator(std::shared_ptr<detail::Backend>(std::move(b))));
 }
 
 BackendKind Accelerator::kind() const {

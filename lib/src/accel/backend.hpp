@@ -5,13 +5,15 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include <zynqtag/accel.hpp>
 
 namespace zt::detail {
 
-class Backend {
+// Shared: the Accelerator and every Output it handed out hold a reference.
+class Backend : public std::enable_shared_from_this<Backend> {
   public:
     static constexpr int kMaxSlots = 32;
     enum class Slot : uint8_t { Free, Queued, Held };
