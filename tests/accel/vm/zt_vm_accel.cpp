@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include <zynqtag/zynqtag.h>
 #include <zynqtag/accel.hpp>
 #include <zynqtag/camera_source.hpp>
 #include <zynqtag/dmabuf.hpp>
@@ -278,6 +279,101 @@ void check_pipelined(int in_flight) {
     } catch (const std::exception& e) {
         check(false, name, e.what());
     }
+}
+
+// The planes handed out as dmabuf fds are the planes: map each exported fd
+// on its own (with SYNC bracketing) and compare it with the CPU backend.
+void check_exported_fds() {
+    try {
+        zt::AccelConfig c = config(zt::BackendKind::V4l2, 320, 240);
+        auto acc = zt::Accelerator::open(c);
+        auto frame = test_frame(320, 240, 31);
+        zt::PlaneSet want;
+        cpu_planes(frame.view(), c.sigma_centi, zt::kPlanesAll, want);
+        zt::Output o = acc->process(frame.view());
+        long bad = 0;
+        struct P {
+            unsigned bit;
+            std::ptrdiff_t stride;  // the device's bytesperline
+            const uint8_t* want;
+            std::ptrdiff_t want_stride;
+            std::size_t line;
+        };
+        const auto& v = o.planes();
+        const P planes[] = {
+            {zt::kPlaneBlur, v.blur.stride, want.blur.data(), want.blur.stride(), 320},
+            {zt::kPlaneMag, v.mag.stride, reinterpret_cast<const uint8_t*>(want.mag.data()),
+             want.mag.stride(), 640},
+            {zt::kPlaneTheta, v.theta.stride, reinterpret_cast<const uint8_t*>(want.theta.data()),
+             want.theta.stride(), 640}};
+        for (const P& p : planes) {
+            zt::DmabufMap map(o.dmabuf_fd(p.bit), 0, zt::DmabufMap::kRead);
+            zt::DmabufAccess r(map, zt::DmabufMap::kRead);
+            for (int y = 0; y < 240; ++y)
+                bad +=
+                    std::memcmp(map.data() + y * p.stride, p.want + y * p.want_stride, p.line) != 0;
+        }
+        check(bad == 0, "exported_plane_fds_hold_the_planes",
+              "blur/mag/theta fds " + std::to_string(o.dmabuf_fd(zt::kPlaneBlur)) + "/" +
+                  std::to_string(o.dmabuf_fd(zt::kPlaneMag)) + "/" +
+                  std::to_string(o.dmabuf_fd(zt::kPlaneTheta)) +
+                  " mapped on their own vs the CPU backend: differing lines " +
+                  std::to_string(bad));
+    } catch (const std::exception& e) {
+        check(false, "exported_plane_fds_hold_the_planes", e.what());
+    }
+}
+
+// The C API on the device: same planes as the C++ CPU backend.
+void check_c_api() {
+    zt_accel_config cfg;
+    zt_accel_config_init(&cfg);
+    cfg.backend = ZT_BACKEND_V4L2;
+    const std::string dev = env("ZT_VIDEO");
+    cfg.device = dev.c_str();
+    cfg.width = 320;
+    cfg.height = 240;
+    cfg.timeout_ms = 5000;
+    zt_accel* acc = nullptr;
+    if (zt_accel_open(&cfg, &acc) != ZT_OK) {
+        check(false, "c_api_on_device", zt_last_error());
+        return;
+    }
+    auto frame = test_frame(320, 240, 32);
+    zt::PlaneSet want, got;
+    cpu_planes(frame.view(), cfg.sigma_centi, zt::kPlanesAll, want);
+    got.resize(320, 240);
+    zt_planes_out out{};
+    out.blur = got.blur.data();
+    out.blur_stride = got.blur.stride();
+    out.mag = got.mag.data();
+    out.mag_stride = got.mag.stride();
+    out.theta = got.theta.data();
+    out.theta_stride = got.theta.stride();
+    const zt_status s1 = zt_accel_process(acc, frame.data(), frame.stride(), &out);
+    const zt_status s2 = zt_accel_queue(acc, frame.data(), frame.stride(), 7);
+    zt_output* o = nullptr;
+    const zt_status s3 = zt_accel_dequeue(acc, -1, &o);
+    zt_planes p{};
+    long d = -1;
+    int fd = -1;
+    if (s3 == ZT_OK && zt_output_planes(o, &p) == ZT_OK) {
+        zt::PlanesIn in{{p.blur, p.width, p.height, p.blur_stride},
+                        {p.mag, p.width, p.height, p.mag_stride},
+                        {p.theta, p.width, p.height, p.theta_stride}};
+        d = diff_planes(in, want.in());
+        fd = zt_output_fd(o, ZT_PLANE_THETA);
+        zt_output_release(o);
+    }
+    const zt_status s4 = zt_accel_queue(acc, frame.data(), 100, 8);  // stride < width
+    const std::string err4 = zt_last_error();
+    check(s1 == ZT_OK && s2 == ZT_OK && s3 == ZT_OK && d == 0 &&
+              diff_planes(got.in(), want.in()) == 0 && fd >= 0 && s4 == ZT_ERR_INVALID,
+          "c_api_on_device",
+          std::string(zt_accel_description(acc)) + ": differing pixels " + std::to_string(d) +
+              ", theta fd " + std::to_string(fd) + ", bad stride -> " + zt_status_str(s4) + " (" +
+              err4 + ")");
+    zt_accel_close(acc);
 }
 
 void check_bad_args() {
@@ -790,6 +886,8 @@ int mode_all() {
     check_pipelined(2);
     check_pipelined(4);
     check_bad_args();
+    check_exported_fds();
+    check_c_api();
     check_vivid(V4L2_PIX_FMT_GREY, "GREY");
     check_vivid(V4L2_PIX_FMT_NV12, "NV12");
     check_vivid(V4L2_PIX_FMT_YUYV, "YUYV");
