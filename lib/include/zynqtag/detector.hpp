@@ -87,6 +87,15 @@ struct DetectorParams {
     // Bits the decoder may correct (apriltag's bits_corrected), 0..3.
     int max_hamming = 2;
 
+    // ... but per family at most as many as keep the chance that a random
+    // pattern decodes at or below this (ncodes * 4 rotations * sum_{i<=h}
+    // C(nbits, i) / 2^nbits; never fewer than 0 bits). With 2e-4: tag36h11,
+    // tag36h10 and the 41..52-bit families 2, tag25h9 1, tag16h5 and
+    // tagCircle21h7 0 (with 2, 1.7 % of random quads decode as tagCircle21h7
+    // and 25 % as tag16h5: they report tags in clutter). 1 = apriltag's
+    // behaviour (max_hamming for every family).
+    double max_false_accept = 2e-4;
+
     // Sharpening of the sampled bit values before thresholding (apriltag 3's
     // decode_sharpening; 0 = the original plain threshold).
     double decode_sharpening = 0.25;

@@ -52,6 +52,21 @@ struct GrayModel {
 
 }  // namespace
 
+int FamilyDecoder::safe_hamming(const TagFamily& f, int max_hamming, double max_false_accept) {
+    // chance that a uniformly random word is within h bits of one of the
+    // codes in one of the 4 rotations
+    double ball = 0, binom = 1;
+    int h = 0;
+    for (int i = 0; i <= max_hamming; i++) {
+        if (i > 0) binom = binom * (f.nbits - i + 1) / i;
+        ball += binom;
+        const double rate = 4.0 * static_cast<double>(f.codes.size()) * ball / std::ldexp(1.0, f.nbits);
+        if (i > 0 && rate > max_false_accept) break;
+        h = i;
+    }
+    return h;
+}
+
 FamilyDecoder::FamilyDecoder(const TagFamily& f, int max_hamming) : f_(&f), max_hamming_(max_hamming) {
     const int W = f.width_at_border, T = f.total_width;
     min_coord_ = (W - T) / 2;

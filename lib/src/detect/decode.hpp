@@ -44,6 +44,11 @@ public:
     void decode(const GrayView& im, const Vec2 c[4], double sharpening, DecodeScratch& s,
                 QuadResult& out) const;
 
+    // The largest h <= max_hamming whose chance of decoding a random word is
+    // at most max_false_accept (0 at least).
+    static int safe_hamming(const TagFamily& f, int max_hamming, double max_false_accept);
+    int max_hamming() const { return max_hamming_; }
+
     // Best code within max_hamming of word: id and distance, or false.
     bool lookup(uint64_t word, int& id, int& hamming) const;
 

@@ -166,7 +166,7 @@ struct Detector::Impl {
         decoders.reserve(fams.size());
         int maxw = 0;
         for (const TagFamily& f : fams) {
-            decoders.emplace_back(f, p.max_hamming);
+            decoders.emplace_back(f, detail::FamilyDecoder::safe_hamming(f, p.max_hamming, p.max_false_accept));
             need_pol[f.reversed_border ? 1 : 0] = true;
             maxw = std::max(maxw, f.total_width);
         }
@@ -190,6 +190,7 @@ struct Detector::Impl {
             bad("segment lengths and chain radii must be >= 0");
         if (!(p.min_quad_edge >= 0) || !(p.max_aspect >= 1)) bad("min_quad_edge >= 0, max_aspect >= 1");
         if (p.max_hamming < 0 || p.max_hamming > 3) bad("max_hamming must be 0..3");
+        if (!(p.max_false_accept >= 0 && p.max_false_accept <= 1)) bad("max_false_accept must be 0..1");
         if (!(p.decode_sharpening >= 0 && p.decode_sharpening <= 2)) bad("decode_sharpening must be 0..2");
         if (p.threads < 1 || p.threads > 64) bad("threads must be 1..64");
     }
