@@ -155,7 +155,10 @@ class Accelerator {
     // is queued. A frame the device failed throws DeviceError.
     std::optional<Output> dequeue(int timeout_ms);
     // Readable (POLLIN) when dequeue(0) may return a frame: an eventfd (CPU)
-    // or the video fd (V4L2). Wake-ups can be spurious.
+    // or the video fd (V4L2; an epoll fd over both contexts when blur and
+    // gradient planes are both computed). Wake-ups can be spurious. Poll it
+    // while frames are queued: with nothing queued a V4L2 m2m node reports
+    // POLLERR (the kernel's rule for idle m2m queues).
     int poll_fd() const;
     int queued() const;      // frames queued, not yet dequeued
     int free_slots() const;  // slots neither queued nor held by an Output
