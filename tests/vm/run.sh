@@ -82,6 +82,33 @@ print("\n".join(sorted(seen)))
 PY
 }
 
+# The shared libraries the hook binaries need beyond the guest's own, from
+# the host's armhf multiarch folders (packages installed by scripts/setup.sh).
+copy_needed() { # initramfs
+	local ir=$1 f lib found d changed=1
+	local have=("$ir/lib/arm-linux-gnueabihf" "$ir/usr/lib/arm-linux-gnueabihf" "$ir/opt/zt/lib")
+	local host=(/usr/lib/arm-linux-gnueabihf /lib/arm-linux-gnueabihf /usr/arm-linux-gnueabihf/lib)
+	while [ $changed = 1 ]; do
+		changed=0
+		for f in "$ir"/opt/zt/bin/* "$ir"/opt/zt/lib/*; do
+			[ -f "$f" ] || continue
+			for lib in $(readelf -d "$f" 2>/dev/null | sed -n 's/.*Shared library: \[\(.*\)\]/\1/p'); do
+				found=
+				for d in "${have[@]}"; do [ -e "$d/$lib" ] && found=1 && break; done
+				[ -z "$found" ] || continue
+				for d in "${host[@]}"; do
+					if [ -e "$d/$lib" ]; then
+						cp -L "$d/$lib" "$ir/opt/zt/lib/$lib"
+						changed=1 found=1
+						break
+					fi
+				done
+				[ -n "$found" ] || echo "vm-test: warning: $lib (needed by ${f##*/}) not found for the guest" >&2
+			done
+		done
+	done
+}
+
 build_initramfs() { # series -> $d/initrd.gz
 	local k=$1
 	local d=$vm/$1
@@ -122,6 +149,7 @@ build_initramfs() { # series -> $d/initrd.gz
 	if [ -d "$arm/bin" ]; then
 		cp -a "$arm/bin/." "$ir/opt/zt/bin/"
 		find "$arm" -name 'lib*.so*' \( -type f -o -type l \) -exec cp -a {} "$ir/opt/zt/lib/" \;
+		copy_needed "$ir"
 	fi
 	(cd "$ir" && find . | cpio -o -H newc --quiet | gzip -1) >"$d/initrd.gz"
 }

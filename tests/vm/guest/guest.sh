@@ -53,7 +53,18 @@ DEV=$(wait_node) || { result load FAIL "no zynqtag video node"; exit 1; }
 PDEV=$(basename "$(readlink -f /sys/class/video4linux/${DEV#/dev/}/device)")
 DBG=/sys/kernel/debug/zynqtag/$PDEV
 result load PASS "$DEV $PDEV"
-cma_free() { sed -n 's/^CmaFree: *\([0-9]*\) kB/\1/p' /proc/meminfo; }
+# vivid (DMABUF exporter, allocators=1: dma-contig) and vgem, for the
+# compliance run with -e and the hooks
+modprobe vivid n_devs=1 node_types=0x1 allocators=1
+VIVID=$(find_node vivid) || VIVID=
+modprobe vgem
+# CMA in use, for the leak check at the end (page cache dropped first: it
+# may sit in CMA pageblocks)
+cma_free() {
+	sync
+	echo 3 >/proc/sys/vm/drop_caches
+	sed -n 's/^CmaFree: *\([0-9]*\) kB/\1/p' /proc/meminfo
+}
 CMA0=$(cma_free)
 
 # --- v4l2-compliance ---
@@ -90,15 +101,13 @@ compliance() { # name need_no_warnings args...
 }
 compliance compliance 1 -d "$DEV" -s
 
-modprobe vivid n_devs=1 node_types=0x1 allocators=1
-VIVID=$(find_node vivid) || VIVID=
 if [ -z "$VIVID" ]; then
 	result compliance-dmabuf FAIL "vivid did not load"
 else
 	compliance compliance-dmabuf 0 -d "$DEV" -s -e "$VIVID"
 fi
-modprobe vgem
 
+echo "cma: $(cma_free) kB free before: v4l2-ctl pipeline"
 # --- v4l2-ctl pipeline: planes to files, compared on the host ---
 W=320 H=240
 pipeline() { # name capfmt sigma
@@ -122,6 +131,7 @@ pipeline pipe-ztmt ZTMT 80
 pipeline pipe-grey GREY 150
 pipeline pipe-ztmt-s0 ZTMT 0
 
+echo "cma: $(cma_free) kB free before: stress"
 # --- stress ---
 check stress-8ctx 600 $STRESS multi "$DEV" 8 100
 check stress-streamcycles 600 $STRESS cycles "$DEV" 200
@@ -136,11 +146,13 @@ else
 	result runtime-pm FAIL "idle: $st"
 fi
 
+echo "cma: $(cma_free) kB free before: faults the model injects"
 # faults the model injects, each followed by correct frames
 for f in never late late-watchdog spurious; do
 	check fault-$f 120 $STRESS fault "$DEV" "$DBG" $f
 done
 
+echo "cma: $(cma_free) kB free before: unbind and rebind with"
 # unbind and rebind with a file handle open and streaming
 rm -f /tmp/hold.ready
 $STRESS hold "$DEV" /tmp/hold.ready >$OUT/unbind-hold.log 2>&1 &
@@ -165,6 +177,7 @@ else
 	result unbind-rebind FAIL "hold rc=$hrc dev=$DEV: $(tail -n 3 $OUT/unbind-hold.log | tr '\n' ' ')"
 fi
 
+echo "cma: $(cma_free) kB free before: 50 rmmod/insmod cycles"
 # 50 rmmod/insmod cycles, then correct frames
 ok=0
 for i in $(seq 50); do
