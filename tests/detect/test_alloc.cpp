@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include <zynqtag/cpu_planes.hpp>
 #include <zynqtag/detector.hpp>
 
 #include "scene.hpp"
@@ -132,5 +133,32 @@ TEST(DetectAlloc, SizeChangesKeepWorking) {
         det.detect(view(img));
         EXPECT_EQ(allocs_during(det, img, &n), 0) << s[0] << "x" << s[1];
         EXPECT_EQ(n, static_cast<size_t>(nt)) << s[0] << "x" << s[1];
+    }
+}
+
+// The FPGA path: planes made elsewhere, detection only.
+TEST(DetectAlloc, NoAllocationOnPrecomputedPlanes) {
+    for (int threads : {1, 2}) {
+        zt::DetectorParams p;
+        p.threads = threads;
+        zt::Detector det({"tag36h11"}, p);
+        const cv::Mat a = scene(640, 480, 4, 4), b = scene(640, 480, 5, 2);
+        zt::PlaneSet pa, pb;
+        pa.resize(640, 480);
+        pb.resize(640, 480);
+        zt::CpuPlanes cpu;
+        cpu.compute(view(a), zt::blur_coefs_for_sigma(0.8), pa.out());
+        cpu.compute(view(b), zt::blur_coefs_for_sigma(0.8), pb.out());
+        det.detect(view(a), pa.in());
+        for (int rep = 0; rep < 2; rep++) {
+            g_allocs = 0;
+            g_counting = true;
+            const size_t na = det.detect(view(a), pa.in()).size();
+            const size_t nb = det.detect(zt::GrayView{}, pb.in()).size();  // decode from the blurred plane
+            g_counting = false;
+            EXPECT_EQ(g_allocs.load(), 0) << "threads " << threads;
+            EXPECT_EQ(na, 4u);
+            EXPECT_EQ(nb, 2u);
+        }
     }
 }
