@@ -16,7 +16,8 @@ namespace {
 
 std::vector<uint8_t> read_pgm(const std::string& path, int& w, int& h) {
     std::ifstream f(path, std::ios::binary);
-    if (!f) throw zt::IoError(path + ": cannot open");
+    if (!f)
+        throw zt::IoError(path + ": cannot open");
     std::string magic;
     int maxval = 0;
     f >> magic;
@@ -51,7 +52,8 @@ int main(int argc, char** argv) {
         else
             files.push_back(argv[i]);
     }
-    if (fams.empty()) fams.push_back("tag36h11");
+    if (fams.empty())
+        fams.push_back("tag36h11");
     try {
         zt::Detector det(fams);
         for (const std::string& path : files) {
@@ -63,7 +65,8 @@ int main(int argc, char** argv) {
             std::printf("%s: %zu\n", name.c_str(), d.size());
             for (const zt::Detection& x : d) {
                 std::printf("%s %s %d %d", name.c_str(), x.family, x.id, x.hamming);
-                for (int k = 0; k < 4; k++) std::printf(" %.6f %.6f", x.corners[k][0], x.corners[k][1]);
+                for (int k = 0; k < 4; k++)
+                    std::printf(" %.6f %.6f", x.corners[k][0], x.corners[k][1]);
                 std::printf("\n");
             }
         }

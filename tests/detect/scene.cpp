@@ -37,16 +37,19 @@ const Fam kFams[] = {
 
 apriltag_family_t* create_family(const std::string& name) {
     for (const Fam& f : kFams)
-        if (name == f.name) return f.create();
+        if (name == f.name)
+            return f.create();
     throw std::runtime_error("unknown family " + name);
 }
 
 void destroy_family(const std::string& name, apriltag_family_t* fam) {
     for (const Fam& f : kFams)
-        if (name == f.name) return f.destroy(fam);
+        if (name == f.name)
+            return f.destroy(fam);
 }
 
-cv::Matx33d homography(const std::array<cv::Point2d, 4>& src, const std::array<cv::Point2d, 4>& dst) {
+cv::Matx33d homography(const std::array<cv::Point2d, 4>& src,
+                       const std::array<cv::Point2d, 4>& dst) {
     std::vector<cv::Point2f> s, d;
     cv::Mat A(8, 8, CV_64F), b(8, 1, CV_64F);
     for (int k = 0; k < 4; k++) {
@@ -62,8 +65,8 @@ cv::Matx33d homography(const std::array<cv::Point2d, 4>& src, const std::array<c
     }
     cv::Mat h;
     cv::solve(A, b, h, cv::DECOMP_LU);
-    return cv::Matx33d(h.at<double>(0), h.at<double>(1), h.at<double>(2), h.at<double>(3), h.at<double>(4),
-                       h.at<double>(5), h.at<double>(6), h.at<double>(7), 1.0);
+    return cv::Matx33d(h.at<double>(0), h.at<double>(1), h.at<double>(2), h.at<double>(3),
+                       h.at<double>(4), h.at<double>(5), h.at<double>(6), h.at<double>(7), 1.0);
 }
 
 Corners place(double cx, double cy, double side, double rot, double tilt, double tilt_axis) {
@@ -74,7 +77,8 @@ Corners place(double cx, double cy, double side, double rot, double tilt, double
     for (int k = 0; k < 4; k++) {
         double x = tc[k][0] * side / 2, y = tc[k][1] * side / 2, z = 0;
         // rotate in plane
-        double xr = x * std::cos(rot) - y * std::sin(rot), yr = x * std::sin(rot) + y * std::cos(rot);
+        double xr = x * std::cos(rot) - y * std::sin(rot),
+               yr = x * std::sin(rot) + y * std::cos(rot);
         // tilt about an in-plane axis at angle tilt_axis: rotate so the axis is x,
         // rotate about x, rotate back
         const double ca = std::cos(tilt_axis), sa = std::sin(tilt_axis);
@@ -105,7 +109,8 @@ cv::Mat texture(int w, int h, std::mt19937& rng) {
 }
 
 void finish(cv::Mat& img, const SceneOptions& o, std::mt19937& rng) {
-    if (o.blur_sigma > 0) cv::GaussianBlur(img, img, cv::Size(0, 0), o.blur_sigma);
+    if (o.blur_sigma > 0)
+        cv::GaussianBlur(img, img, cv::Size(0, 0), o.blur_sigma);
     if (o.noise_sigma > 0) {
         cv::Mat f;
         img.convertTo(f, CV_32F);
@@ -126,8 +131,8 @@ cv::Mat render(const std::vector<TagPlacement>& tags, const SceneOptions& o) {
     if (o.background >= 0) {
         canvas = cv::Mat(o.height * S, o.width * S, CV_8UC1, cv::Scalar(o.background));
     } else {
-        cv::resize(texture(o.width, o.height, rng), canvas, cv::Size(o.width * S, o.height * S), 0, 0,
-                   cv::INTER_LINEAR);
+        cv::resize(texture(o.width, o.height, rng), canvas, cv::Size(o.width * S, o.height * S), 0,
+                   0, cv::INTER_LINEAR);
     }
     for (const TagPlacement& t : tags) {
         apriltag_family_t* fam = create_family(t.family);
@@ -138,14 +143,17 @@ cv::Mat render(const std::vector<TagPlacement>& tags, const SceneOptions& o) {
         // tag coords -> output continuous coords
         const std::array<cv::Point2d, 4> tc = {cv::Point2d(-1, 1), {1, 1}, {1, -1}, {-1, -1}};
         std::array<cv::Point2d, 4> dst;
-        for (int k = 0; k < 4; k++) dst[k] = {t.corners[k][0], t.corners[k][1]};
+        for (int k = 0; k < 4; k++)
+            dst[k] = {t.corners[k][0], t.corners[k][1]};
         const cv::Matx33d Hgt = homography(tc, dst);
         // OpenCV src index s -> continuous s + 0.5 -> tag coords 2 (u - b) / W - 1
-        const cv::Matx33d G(2.0 / W, 0, 2.0 * (0.5 - b) / W - 1, 0, 2.0 / W, 2.0 * (0.5 - b) / W - 1, 0, 0, 1);
+        const cv::Matx33d G(2.0 / W, 0, 2.0 * (0.5 - b) / W - 1, 0, 2.0 / W,
+                            2.0 * (0.5 - b) / W - 1, 0, 0, 1);
         // output continuous -> supersampled OpenCV index: c * S - 0.5
         const cv::Matx33d D(S, 0, -0.5, 0, S, -0.5, 0, 0, 1);
         const cv::Matx33d M = D * Hgt * G;
-        cv::warpPerspective(tag, canvas, M, canvas.size(), cv::INTER_NEAREST, cv::BORDER_TRANSPARENT);
+        cv::warpPerspective(tag, canvas, M, canvas.size(), cv::INTER_NEAREST,
+                            cv::BORDER_TRANSPARENT);
         image_u8_destroy(im);
         destroy_family(t.family, fam);
     }
@@ -179,7 +187,8 @@ cv::Mat render_clutter(const SceneOptions& o) {
             cv::fillConvexPoly(canvas, pts, cv::Scalar(dark));
             for (int gy = 0; gy < 4; gy++)
                 for (int gx = 0; gx < 4; gx++) {
-                    if (U(rng) < 0.5) continue;
+                    if (U(rng) < 0.5)
+                        continue;
                     std::vector<cv::Point> c;
                     const double s = side / 6;
                     for (int k = 0; k < 4; k++) {

@@ -25,7 +25,8 @@ apriltag_family_t* create_family(const std::string& name);
 void destroy_family(const std::string& name, apriltag_family_t* f);
 
 // 3x3 homography mapping src[k] to dst[k].
-cv::Matx33d homography(const std::array<cv::Point2d, 4>& src, const std::array<cv::Point2d, 4>& dst);
+cv::Matx33d homography(const std::array<cv::Point2d, 4>& src,
+                       const std::array<cv::Point2d, 4>& dst);
 
 struct TagPlacement {
     std::string family = "tag36h11";

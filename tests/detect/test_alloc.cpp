@@ -26,7 +26,8 @@ namespace {
 std::atomic<long> g_allocs{0};
 std::atomic<bool> g_counting{false};
 inline void count() {
-    if (g_counting.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
+    if (g_counting.load(std::memory_order_relaxed))
+        g_allocs.fetch_add(1, std::memory_order_relaxed);
 }
 }  // namespace
 
@@ -43,7 +44,9 @@ void* realloc(void* p, size_t n) {
     count();
     return __libc_realloc(p, n);
 }
-void free(void* p) { __libc_free(p); }
+void free(void* p) {
+    __libc_free(p);
+}
 void* memalign(size_t a, size_t n) {
     count();
     return __libc_memalign(a, n);
@@ -55,7 +58,8 @@ void* aligned_alloc(size_t a, size_t n) {
 int posix_memalign(void** out, size_t a, size_t n) {
     count();
     void* p = __libc_memalign(a, n);
-    if (!p) return ENOMEM;
+    if (!p)
+        return ENOMEM;
     *out = p;
     return 0;
 }
@@ -63,7 +67,9 @@ int posix_memalign(void** out, size_t a, size_t n) {
 
 namespace {
 
-zt::GrayView view(const cv::Mat& m) { return {m.data, m.cols, m.rows, static_cast<std::ptrdiff_t>(m.step)}; }
+zt::GrayView view(const cv::Mat& m) {
+    return {m.data, m.cols, m.rows, static_cast<std::ptrdiff_t>(m.step)};
+}
 
 cv::Mat scene(int w, int h, unsigned seed, int ntags) {
     zt_test::SceneOptions o;
@@ -76,8 +82,8 @@ cv::Mat scene(int w, int h, unsigned seed, int ntags) {
     for (int i = 0; i < ntags; i++) {
         zt_test::TagPlacement t;
         t.id = static_cast<int>(seed * 13 + i * 7) % 587;
-        t.corners = zt_test::place(w * (0.25 + 0.5 * (i % 2)), h * (0.3 + 0.4 * (i / 2)), std::min(w, h) / 4.0,
-                                   0.3 * i + 0.1 * seed);
+        t.corners = zt_test::place(w * (0.25 + 0.5 * (i % 2)), h * (0.3 + 0.4 * (i / 2)),
+                                   std::min(w, h) / 4.0, 0.3 * i + 0.1 * seed);
         tags.push_back(t);
     }
     return zt_test::render(tags, o);
@@ -110,7 +116,8 @@ TEST(DetectAlloc, NoAllocationAfterFirstFrameOfASize) {
         zt::DetectorParams p;
         p.threads = threads;
         zt::Detector det({"tag36h11", "tag25h9"}, p);
-        const cv::Mat a = scene(640, 480, 1, 4), b = scene(640, 480, 2, 3), c = scene(640, 480, 3, 0);
+        const cv::Mat a = scene(640, 480, 1, 4), b = scene(640, 480, 2, 3),
+                      c = scene(640, 480, 3, 0);
         size_t n = 0;
         det.detect(view(a));  // first frame of the size: allocations allowed
         EXPECT_EQ(allocs_during(det, a, &n), 0) << "threads " << threads;
@@ -125,7 +132,8 @@ TEST(DetectAlloc, NoAllocationAfterFirstFrameOfASize) {
 // apriltag PR #434: allocation-free reuse crashed on a resolution change.
 TEST(DetectAlloc, SizeChangesKeepWorking) {
     zt::Detector det({"tag36h11"});
-    const int sizes[][2] = {{640, 480}, {320, 240}, {800, 600}, {17, 2048}, {640, 480}, {1024, 64}, {320, 240}};
+    const int sizes[][2] = {{640, 480}, {320, 240}, {800, 600}, {17, 2048},
+                            {640, 480}, {1024, 64}, {320, 240}};
     for (const auto& s : sizes) {
         const int nt = s[0] >= 200 && s[1] >= 200 ? 4 : 0;
         const cv::Mat img = scene(s[0], s[1], static_cast<unsigned>(s[0] + s[1]), nt);
@@ -154,7 +162,8 @@ TEST(DetectAlloc, NoAllocationOnPrecomputedPlanes) {
             g_allocs = 0;
             g_counting = true;
             const size_t na = det.detect(view(a), pa.in()).size();
-            const size_t nb = det.detect(zt::GrayView{}, pb.in()).size();  // decode from the blurred plane
+            const size_t nb =
+                det.detect(zt::GrayView{}, pb.in()).size();  // decode from the blurred plane
             g_counting = false;
             EXPECT_EQ(g_allocs.load(), 0) << "threads " << threads;
             EXPECT_EQ(na, 4u);

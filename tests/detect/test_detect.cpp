@@ -25,7 +25,9 @@ using zt_test::TagPlacement;
 
 namespace {
 
-zt::GrayView view(const cv::Mat& m) { return {m.data, m.cols, m.rows, static_cast<std::ptrdiff_t>(m.step)}; }
+zt::GrayView view(const cv::Mat& m) {
+    return {m.data, m.cols, m.rows, static_cast<std::ptrdiff_t>(m.step)};
+}
 
 struct AtDet {
     int id;
@@ -44,7 +46,8 @@ apriltag_detector_t* apriltag_for(const std::string& fam_name, float decimate) {
     };
     static std::vector<Entry> cache;
     for (const Entry& e : cache)
-        if (e.fam == fam_name && e.decimate == decimate) return e.td;
+        if (e.fam == fam_name && e.decimate == decimate)
+            return e.td;
     apriltag_family_t* fam = zt_test::create_family(fam_name);  // kept: the detector refers to it
     apriltag_detector_t* td = apriltag_detector_create();
     apriltag_detector_add_family_bits(td, fam, fam->ncodes > 10000 ? 1 : 2);
@@ -54,7 +57,8 @@ apriltag_detector_t* apriltag_for(const std::string& fam_name, float decimate) {
     return td;
 }
 
-std::vector<AtDet> apriltag_detect(const std::string& fam_name, const cv::Mat& img, float decimate = 1) {
+std::vector<AtDet> apriltag_detect(const std::string& fam_name, const cv::Mat& img,
+                                   float decimate = 1) {
     apriltag_detector_t* td = apriltag_for(fam_name, decimate);
     image_u8_t im = {img.cols, img.rows, static_cast<int32_t>(img.step), img.data};
     zarray_t* dets = apriltag_detector_detect(td, &im);
@@ -77,13 +81,16 @@ std::vector<AtDet> apriltag_detect(const std::string& fam_name, const cv::Mat& i
 
 double corner_err(const double a[4][2], const Corners& b) {
     double e = 0;
-    for (int k = 0; k < 4; k++) e = std::max(e, std::hypot(a[k][0] - b[k][0], a[k][1] - b[k][1]));
+    for (int k = 0; k < 4; k++)
+        e = std::max(e, std::hypot(a[k][0] - b[k][0], a[k][1] - b[k][1]));
     return e;
 }
 
-[[maybe_unused]] const zt::Detection* find(const std::vector<zt::Detection>& d, const std::string& fam, int id) {
+[[maybe_unused]] const zt::Detection* find(const std::vector<zt::Detection>& d,
+                                           const std::string& fam, int id) {
     for (const zt::Detection& x : d)
-        if (fam == x.family && x.id == id) return &x;
+        if (fam == x.family && x.id == id)
+            return &x;
     return nullptr;
 }
 
@@ -107,9 +114,11 @@ TEST(Detect, SingleTagCornersAndApriltagAgreement) {
     ASSERT_EQ(at.size(), 1u);
     EXPECT_EQ(at[0].id, 7);
     Corners atc;
-    for (int k = 0; k < 4; k++) atc[k] = {at[0].c[k][0], at[0].c[k][1]};
+    for (int k = 0; k < 4; k++)
+        atc[k] = {at[0].c[k][0], at[0].c[k][1]};
     const double err_at = corner_err(at[0].c, t.corners);
-    std::printf("apriltag corner error %.4f px, zynqtag vs apriltag %.4f px\n", err_at, corner_err(d[0].corners, atc));
+    std::printf("apriltag corner error %.4f px, zynqtag vs apriltag %.4f px\n", err_at,
+                corner_err(d[0].corners, atc));
     EXPECT_LT(corner_err(d[0].corners, atc), 0.5);
 }
 
@@ -121,8 +130,9 @@ struct SweepResult {
 };
 
 // One tag per scene; reports both detectors' rates and errors.
-SweepResult sweep(const std::string& fam, const std::vector<double>& sides, const std::vector<double>& rots,
-                  const std::vector<double>& tilts, const zt_test::SceneOptions& base, bool verbose) {
+SweepResult sweep(const std::string& fam, const std::vector<double>& sides,
+                  const std::vector<double>& rots, const std::vector<double>& tilts,
+                  const zt_test::SceneOptions& base, bool verbose) {
     SweepResult r;
     zt::Detector det({fam});
     apriltag_family_t* af = zt_test::create_family(fam);
@@ -137,7 +147,8 @@ SweepResult sweep(const std::string& fam, const std::vector<double>& sides, cons
                 TagPlacement t;
                 t.family = fam;
                 t.id = (n * 37) % ncodes;
-                t.corners = zt_test::place(320 + 0.37 * n, 240 - 0.21 * n, side, rot, tilt, 0.4 * n);
+                t.corners =
+                    zt_test::place(320 + 0.37 * n, 240 - 0.21 * n, side, rot, tilt, 0.4 * n);
                 const cv::Mat img = zt_test::render({t}, o);
                 const auto& d = det.detect(view(img));
                 r.scenes++;
@@ -146,7 +157,8 @@ SweepResult sweep(const std::string& fam, const std::vector<double>& sides, cons
                 const auto at = apriltag_detect(fam, img);
                 const AtDet* ah = nullptr;
                 for (const AtDet& a : at)
-                    if (a.id == t.id) ah = &a;
+                    if (a.id == t.id)
+                        ah = &a;
                 if (ah) {
                     r.found_at++;
                     r.max_err_at = std::max(r.max_err_at, corner_err(ah->c, t.corners));
@@ -156,7 +168,8 @@ SweepResult sweep(const std::string& fam, const std::vector<double>& sides, cons
                     r.max_err = std::max(r.max_err, corner_err(hit->corners, t.corners));
                     if (ah) {
                         Corners ac;
-                        for (int k = 0; k < 4; k++) ac[k] = {ah->c[k][0], ah->c[k][1]};
+                        for (int k = 0; k < 4; k++)
+                            ac[k] = {ah->c[k][0], ah->c[k][1]};
                         r.max_vs_at = std::max(r.max_vs_at, corner_err(hit->corners, ac));
                     }
                 }
@@ -165,16 +178,20 @@ SweepResult sweep(const std::string& fam, const std::vector<double>& sides, cons
                                     std::to_string(n) + ".png",
                                 img);
                 if (verbose && (!hit || d.size() != 1))
-                    std::printf("  %s id %d side %.0f rot %.2f tilt %.2f: zynqtag %s (%zu dets), apriltag %s\n",
-                                fam.c_str(), t.id, side, rot, tilt, hit ? "found" : "MISSED", d.size(),
-                                ah ? "found" : "missed");
+                    std::printf(
+                        "  %s id %d side %.0f rot %.2f tilt %.2f: zynqtag %s (%zu dets), apriltag "
+                        "%s\n",
+                        fam.c_str(), t.id, side, rot, tilt, hit ? "found" : "MISSED", d.size(),
+                        ah ? "found" : "missed");
             }
     // agreement with libapriltag on every tag both found (its own corners are
     // off by up to ~0.3 px on these renders; zynqtag's by under 0.1)
     EXPECT_LT(r.max_vs_at, 0.5) << fam;
-    std::printf("%-18s scenes %3d  zynqtag found %3d (max corner err %.3f px)  apriltag found %3d (max err %.3f px)  "
-                "max |zynqtag - apriltag| %.3f px  wrong %d\n",
-                fam.c_str(), r.scenes, r.found, r.max_err, r.found_at, r.max_err_at, r.max_vs_at, r.wrong);
+    std::printf(
+        "%-18s scenes %3d  zynqtag found %3d (max corner err %.3f px)  apriltag found %3d (max err "
+        "%.3f px)  "
+        "max |zynqtag - apriltag| %.3f px  wrong %d\n",
+        fam.c_str(), r.scenes, r.found, r.max_err, r.found_at, r.max_err_at, r.max_vs_at, r.wrong);
     return r;
 }
 
@@ -191,20 +208,22 @@ TEST_P(Families, CleanRendersAllFoundWithSubPixelCorners) {
 }
 
 INSTANTIATE_TEST_SUITE_P(All, Families,
-                         ::testing::Values("tag36h11", "tag36h10", "tag25h9", "tag16h5", "tagCircle21h7",
-                                           "tagCircle49h12", "tagStandard41h12", "tagStandard52h13",
-                                           "tagCustom48h12"));
+                         ::testing::Values("tag36h11", "tag36h10", "tag25h9", "tag16h5",
+                                           "tagCircle21h7", "tagCircle49h12", "tagStandard41h12",
+                                           "tagStandard52h13", "tagCustom48h12"));
 
 TEST(Detect, SmallTagsDownTo15Pixels) {
     zt_test::SceneOptions o;
-    const SweepResult r = sweep("tag36h11", {15, 18, 22, 28}, {0, 0.4, 1.1, 2.6}, {0, 0.5}, o, true);
+    const SweepResult r =
+        sweep("tag36h11", {15, 18, 22, 28}, {0, 0.4, 1.1, 2.6}, {0, 0.5}, o, true);
     EXPECT_EQ(r.found, r.scenes);
     EXPECT_EQ(r.wrong, 0);
 }
 
 TEST(Detect, PerspectiveUpTo60Degrees) {
     zt_test::SceneOptions o;
-    const SweepResult r = sweep("tag36h11", {50, 100}, {0, 0.7, 1.9, 4.0}, {0.8, 0.95, 1.05}, o, true);
+    const SweepResult r =
+        sweep("tag36h11", {50, 100}, {0, 0.7, 1.9, 4.0}, {0.8, 0.95, 1.05}, o, true);
     EXPECT_EQ(r.found, r.scenes);
     EXPECT_EQ(r.wrong, 0);
     EXPECT_LT(r.max_err, 0.1);
@@ -230,7 +249,8 @@ TEST(Detect, NoFalsePositivesOnTagFreeImages) {
     // apriltag 3, whose documentation advises 0 for it); it runs with 0
     std::vector<std::string> fams;
     for (const std::string& f : zt::family_names())
-        if (f != "tag16h5") fams.push_back(f);
+        if (f != "tag16h5")
+            fams.push_back(f);
     zt::Detector det(fams);
     zt::DetectorParams p16;
     p16.max_hamming = 0;
@@ -252,16 +272,18 @@ TEST(Detect, NoFalsePositivesOnTagFreeImages) {
         }
         const auto& d = det.detect(view(img));
         for (const zt::Detection& x : d)
-            std::printf("  false positive on image %u: %s id %d hamming %d margin %.1f\n", seed, x.family, x.id,
-                        x.hamming, x.margin);
+            std::printf("  false positive on image %u: %s id %d hamming %d margin %.1f\n", seed,
+                        x.family, x.id, x.hamming, x.margin);
         total += static_cast<int>(d.size());
         const auto& d16 = det16.detect(view(img));
         for (const zt::Detection& x : d16)
-            std::printf("  false positive on image %u: %s id %d margin %.1f\n", seed, x.family, x.id, x.margin);
+            std::printf("  false positive on image %u: %s id %d margin %.1f\n", seed, x.family,
+                        x.id, x.margin);
         total += static_cast<int>(d16.size());
         at_total += static_cast<int>(apriltag_detect("tag36h11", img).size());
     }
-    std::printf("tag-free images: zynqtag %d detections (all families), libapriltag tag36h11 %d\n", total, at_total);
+    std::printf("tag-free images: zynqtag %d detections (all families), libapriltag tag36h11 %d\n",
+                total, at_total);
     EXPECT_EQ(total, 0);
 }
 
@@ -269,12 +291,14 @@ TEST(Detect, SeveralTagsAndFamiliesInOneScene) {
     zt_test::SceneOptions o;
     o.background = -1;
     std::vector<TagPlacement> tags;
-    const char* fams[] = {"tag36h11", "tag25h9", "tagStandard41h12", "tagCircle21h7", "tag36h11", "tag16h5"};
+    const char* fams[] = {"tag36h11",      "tag25h9",  "tagStandard41h12",
+                          "tagCircle21h7", "tag36h11", "tag16h5"};
     for (int i = 0; i < 6; i++) {
         TagPlacement t;
         t.family = fams[i];
         t.id = 3 + i * 5;
-        t.corners = zt_test::place(110 + (i % 3) * 210, 130 + (i / 3) * 220, 60 + 10 * i, 0.5 * i, 0.3 * (i % 2), i);
+        t.corners = zt_test::place(110 + (i % 3) * 210, 130 + (i / 3) * 220, 60 + 10 * i, 0.5 * i,
+                                   0.3 * (i % 2), i);
         tags.push_back(t);
     }
     const cv::Mat img = zt_test::render(tags, o);
@@ -296,7 +320,8 @@ TEST(Detect, WorkerPoolGivesTheSameDetections) {
     for (int i = 0; i < 8; i++) {
         TagPlacement t;
         t.id = 100 + i;
-        t.corners = zt_test::place(80 + (i % 4) * 160, 120 + (i / 4) * 240, 30 + 12 * i, 0.7 * i, 0.4, i);
+        t.corners =
+            zt_test::place(80 + (i % 4) * 160, 120 + (i / 4) * 240, 30 + 12 * i, 0.7 * i, 0.4, i);
         tags.push_back(t);
     }
     const cv::Mat img = zt_test::render(tags, o);
@@ -385,7 +410,8 @@ TEST(Detect, DebugImagesShowEachStage) {
         ASSERT_FALSE(v.empty()) << st;
         int lit = 0;
         for (int y = 0; y < v.height; y++)
-            for (int x = 0; x < v.width; x++) lit += v.at(x, y) > 100;
+            for (int x = 0; x < v.width; x++)
+                lit += v.at(x, y) > 100;
         EXPECT_GT(lit, 100) << st;
     }
     EXPECT_GT(det.stats().edges, 0);
@@ -397,7 +423,8 @@ TEST(Detect, DebugImagesShowEachStage) {
 TEST(DetectCli, VideoFramesAreDetected) {
     const std::string dir = ::testing::TempDir();
     const std::string video = dir + "/zt_detect_clip.avi";
-    cv::VideoWriter vw(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, cv::Size(320, 240), false);
+    cv::VideoWriter vw(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, cv::Size(320, 240),
+                       false);
     ASSERT_TRUE(vw.isOpened()) << "OpenCV cannot write MJPG AVI";
     for (int f = 0; f < 5; f++) {
         zt_test::SceneOptions o;
@@ -411,7 +438,8 @@ TEST(DetectCli, VideoFramesAreDetected) {
     }
     vw.release();
     const std::string out = dir + "/zt_detect_clip.jsonl", err = dir + "/zt_detect_clip.err";
-    const std::string cmd = std::string(ZT_DETECT_CLI) + " --json " + video + " > " + out + " 2> " + err;
+    const std::string cmd =
+        std::string(ZT_DETECT_CLI) + " --json " + video + " > " + out + " 2> " + err;
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
     std::FILE* fp = std::fopen(out.c_str(), "r");
     ASSERT_NE(fp, nullptr);

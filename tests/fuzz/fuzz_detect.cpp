@@ -30,7 +30,8 @@ struct Detectors {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     static Detectors d;
-    if (size < 4) return 0;
+    if (size < 4)
+        return 0;
     const int w = 16 + data[0] % 113;
     const int h = 16 + data[1] % 113;
     const uint8_t mode = data[2];
@@ -45,7 +46,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
         const size_t k = (mode & 4) ? static_cast<size_t>((y / 4) * ((w + 3) / 4) + x / 4) : i;
         gray[i] = data[k % size];
-        mag[i] = static_cast<uint16_t>((data[(2 * k) % size] | data[(2 * k + 1) % size] << 8) % 5771);
+        mag[i] =
+            static_cast<uint16_t>((data[(2 * k) % size] | data[(2 * k + 1) % size] << 8) % 5771);
         theta[i] = static_cast<uint16_t>(data[(3 * k) % size] << 8 | data[(3 * k + 2) % size]);
     }
     zt::Detector& det = (mode & 1) ? *d.many : *d.plain;

@@ -6,13 +6,13 @@
 // otherwise a short human-readable listing. Corners follow apriltag 3's order
 // and pixel convention. A file that cannot be read is reported on stderr,
 // the run goes on, and the exit status is 1.
+#include <sys/stat.h>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <string>
-#include <sys/stat.h>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -32,7 +32,8 @@ const char* kUsage =
     "usage: zynqtag-detect [options] IMAGE|VIDEO...\n"
     "  --json              one JSON object per image / video frame on stdout (JSON Lines)\n"
     "  --family NAME       tag family, repeatable (default tag36h11); --family list prints them\n"
-    "  --backend B         auto (default), cpu, v4l2 or v4l2=/dev/videoN: where the planes are made\n"
+    "  --backend B         auto (default), cpu, v4l2 or v4l2=/dev/videoN: where the planes are "
+    "made\n"
     "  --sigma S           blur sigma of the planes, pixels, 0..2 (default 0.8)\n"
     "  --threads N         worker threads of the detector (default 1)\n"
     "  --max-hamming N     bits the decoder may correct, 0..3 (default 2)\n"
@@ -79,18 +80,21 @@ std::string base_name(const std::string& path) {
 
 bool is_image_name(const std::string& path) {
     const size_t d = path.find_last_of('.');
-    if (d == std::string::npos) return false;
+    if (d == std::string::npos)
+        return false;
     std::string e = path.substr(d + 1);
-    for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (char& c : e)
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     for (const char* k : {"png", "jpg", "jpeg", "pgm", "ppm", "pnm", "bmp", "tif", "tiff", "webp"})
-        if (e == k) return true;
+        if (e == k)
+            return true;
     return false;
 }
 
 // Planes source: the detector's own CPU backend, or an Accelerator (the
 // FPGA through V4L2) reopened when the frame size changes.
 class PlaneSource {
-public:
+  public:
     explicit PlaneSource(const Options& o) : o_(o) {
         std::string b = o.backend;
         if (b == "cpu") {
@@ -99,15 +103,18 @@ public:
             kind_ = zt::BackendKind::Auto;
         } else if (b == "v4l2" || b.rfind("v4l2=", 0) == 0) {
             kind_ = zt::BackendKind::V4l2;
-            if (b.size() > 5) device_ = b.substr(5);
+            if (b.size() > 5)
+                device_ = b.substr(5);
         } else {
-            throw zt::InvalidArgument("--backend: expected auto, cpu, v4l2 or v4l2=/dev/videoN, got '" + b + "'");
+            throw zt::InvalidArgument(
+                "--backend: expected auto, cpu, v4l2 or v4l2=/dev/videoN, got '" + b + "'");
         }
         description_ = "cpu";
     }
 
     const std::vector<zt::Detection>& detect(zt::Detector& det, const zt::GrayView& g) {
-        if (kind_ == zt::BackendKind::Cpu || cpu_fallback_) return det.detect(g);
+        if (kind_ == zt::BackendKind::Cpu || cpu_fallback_)
+            return det.detect(g);
         if (!acc_ || acc_->config().width != g.width || acc_->config().height != g.height) {
             acc_.reset();
             zt::AccelConfig c;
@@ -132,7 +139,7 @@ public:
     }
     const std::string& description() const { return description_; }
 
-private:
+  private:
     const Options& o_;
     zt::BackendKind kind_ = zt::BackendKind::Auto;
     std::string device_;
@@ -147,17 +154,19 @@ void print_json(const std::string& image, int frame, const cv::Mat& g, const std
                 const zt::cli::PoseCli& pose) {
     const zt::DetectorStats& s = det.stats();
     std::printf("{\"image\": \"%s\", ", json_escape(image).c_str());
-    if (frame >= 0) std::printf("\"frame\": %d, ", frame);
-    std::printf("\"width\": %d, \"height\": %d, \"backend\": \"%s\", \"timing_ms\": {", g.cols, g.rows,
-                json_escape(backend).c_str());
+    if (frame >= 0)
+        std::printf("\"frame\": %d, ", frame);
+    std::printf("\"width\": %d, \"height\": %d, \"backend\": \"%s\", \"timing_ms\": {", g.cols,
+                g.rows, json_escape(backend).c_str());
     for (int k = 0; k < zt::DetectorStats::kStages; k++)
         std::printf("\"%s\": %.3f, ", zt::DetectorStats::kStageNames[k], s.stage_ms[k]);
     std::printf("\"total\": %.3f}, \"detections\": [", s.total_ms);
     for (size_t i = 0; i < dets.size(); i++) {
         const zt::Detection& d = dets[i];
-        std::printf("%s{\"family\": \"%s\", \"id\": %d, \"hamming\": %d, \"margin\": %.3f, "
-                    "\"center\": [%.4f, %.4f], \"corners\": [",
-                    i ? ", " : "", d.family, d.id, d.hamming, d.margin, d.center[0], d.center[1]);
+        std::printf(
+            "%s{\"family\": \"%s\", \"id\": %d, \"hamming\": %d, \"margin\": %.3f, "
+            "\"center\": [%.4f, %.4f], \"corners\": [",
+            i ? ", " : "", d.family, d.id, d.hamming, d.margin, d.center[0], d.center[1]);
         for (int k = 0; k < 4; k++)
             std::printf("%s[%.4f, %.4f]", k ? ", " : "", d.corners[k][0], d.corners[k][1]);
         std::printf("]%s}", pose.json(d, g.cols, g.rows).c_str());
@@ -170,12 +179,14 @@ void print_text(const std::string& image, int frame, const zt::Detector& det,
                 const std::vector<zt::Detection>& dets, const cv::Mat& g,
                 const zt::cli::PoseCli& pose) {
     std::printf("%s", image.c_str());
-    if (frame >= 0) std::printf(" frame %d", frame);
+    if (frame >= 0)
+        std::printf(" frame %d", frame);
     std::printf(": %zu tag(s), %.2f ms\n", dets.size(), det.stats().total_ms);
     for (const zt::Detection& d : dets) {
-        std::printf("  %s id %d  hamming %d  margin %.1f  center (%.2f, %.2f)  corners", d.family, d.id,
-                    d.hamming, d.margin, d.center[0], d.center[1]);
-        for (int k = 0; k < 4; k++) std::printf(" (%.2f, %.2f)", d.corners[k][0], d.corners[k][1]);
+        std::printf("  %s id %d  hamming %d  margin %.1f  center (%.2f, %.2f)  corners", d.family,
+                    d.id, d.hamming, d.margin, d.center[0], d.center[1]);
+        for (int k = 0; k < 4; k++)
+            std::printf(" (%.2f, %.2f)", d.corners[k][0], d.corners[k][1]);
         std::printf("\n%s", pose.text(d, g.cols, g.rows).c_str());
     }
 }
@@ -184,34 +195,42 @@ void draw(const std::string& dir, const std::string& name, const cv::Mat& gray,
           const std::vector<zt::Detection>& dets, const zt::cli::PoseCli& pose) {
     cv::Mat im;
     cv::cvtColor(gray, im, cv::COLOR_GRAY2BGR);
-    const int sh = 4;  // fixed-point bits for sub-pixel drawing
+    const int sh = 4;                    // fixed-point bits for sub-pixel drawing
     auto pt = [&](double x, double y) {  // apriltag pixel convention to OpenCV's
-        return cv::Point(static_cast<int>((x - 0.5) * (1 << sh)), static_cast<int>((y - 0.5) * (1 << sh)));
+        return cv::Point(static_cast<int>((x - 0.5) * (1 << sh)),
+                         static_cast<int>((y - 0.5) * (1 << sh)));
     };
     const cv::Scalar corner_col[4] = {{0, 0, 255}, {0, 255, 0}, {255, 0, 0}, {0, 255, 255}};
     for (const zt::Detection& d : dets) {
         for (int k = 0; k < 4; k++)
             cv::line(im, pt(d.corners[k][0], d.corners[k][1]),
-                     pt(d.corners[(k + 1) & 3][0], d.corners[(k + 1) & 3][1]), {0, 200, 0}, 1, cv::LINE_AA, sh);
+                     pt(d.corners[(k + 1) & 3][0], d.corners[(k + 1) & 3][1]), {0, 200, 0}, 1,
+                     cv::LINE_AA, sh);
         for (int k = 0; k < 4; k++)
-            cv::circle(im, pt(d.corners[k][0], d.corners[k][1]), 3 << sh, corner_col[k], 1, cv::LINE_AA, sh);
+            cv::circle(im, pt(d.corners[k][0], d.corners[k][1]), 3 << sh, corner_col[k], 1,
+                       cv::LINE_AA, sh);
         const std::string label = std::string(d.family) + ":" + std::to_string(d.id);
-        cv::putText(im, label, cv::Point(static_cast<int>(d.center[0]) - 20, static_cast<int>(d.center[1])),
+        cv::putText(im, label,
+                    cv::Point(static_cast<int>(d.center[0]) - 20, static_cast<int>(d.center[1])),
                     cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 0, 255}, 1, cv::LINE_AA);
     }
     pose.draw(im, dets);  // pose axes, when poses are on
     // NAME-tags.png: never the input's own name, so --draw . cannot overwrite it
     const std::string path = dir + "/" + name + "-tags.png";
-    if (!cv::imwrite(path, im)) throw zt::IoError(path + ": cannot write the picture");
+    if (!cv::imwrite(path, im))
+        throw zt::IoError(path + ": cannot write the picture");
 }
 
 void write_debug(const std::string& dir, const std::string& name, const zt::Detector& det) {
     for (const char* st : {"edges", "clusters", "segments", "quads"}) {
         const zt::GrayView v = det.debug_image(st);
-        if (v.empty()) continue;
-        cv::Mat m(v.height, v.width, CV_8UC1, const_cast<uint8_t*>(v.data), static_cast<size_t>(v.stride));
+        if (v.empty())
+            continue;
+        cv::Mat m(v.height, v.width, CV_8UC1, const_cast<uint8_t*>(v.data),
+                  static_cast<size_t>(v.stride));
         const std::string path = dir + "/" + name + "-" + st + ".png";
-        if (!cv::imwrite(path, m)) throw zt::IoError(path + ": cannot write the picture");
+        if (!cv::imwrite(path, m))
+            throw zt::IoError(path + ": cannot write the picture");
     }
 }
 
@@ -219,7 +238,8 @@ bool parse(int argc, char** argv, Options& o) {
     for (int i = 1; i < argc; i++) {
         const std::string a = argv[i];
         auto value = [&](const char* name) -> std::string {
-            if (i + 1 >= argc) throw zt::InvalidArgument(std::string(name) + " needs a value");
+            if (i + 1 >= argc)
+                throw zt::InvalidArgument(std::string(name) + " needs a value");
             return argv[++i];
         };
         auto number = [&](const char* name, double lo, double hi) {
@@ -227,8 +247,9 @@ bool parse(int argc, char** argv, Options& o) {
             char* end = nullptr;
             const double d = std::strtod(v.c_str(), &end);
             if (end == v.c_str() || *end != 0 || !(d >= lo && d <= hi))
-                throw zt::InvalidArgument(std::string(name) + ": expected a number in " + std::to_string(lo) +
-                                          ".." + std::to_string(hi) + ", got '" + v + "'");
+                throw zt::InvalidArgument(std::string(name) + ": expected a number in " +
+                                          std::to_string(lo) + ".." + std::to_string(hi) +
+                                          ", got '" + v + "'");
             return d;
         };
         if (a == "--help" || a == "-h") {
@@ -240,7 +261,8 @@ bool parse(int argc, char** argv, Options& o) {
         } else if (a == "--family") {
             const std::string f = value("--family");
             if (f == "list") {
-                for (const std::string& n : zt::family_names()) std::printf("%s\n", n.c_str());
+                for (const std::string& n : zt::family_names())
+                    std::printf("%s\n", n.c_str());
                 return false;
             }
             o.families.push_back(f);
@@ -264,14 +286,17 @@ bool parse(int argc, char** argv, Options& o) {
             o.inputs.push_back(a);
         }
     }
-    if (o.families.empty()) o.families.push_back("tag36h11");
+    if (o.families.empty())
+        o.families.push_back("tag36h11");
     o.pose.finish();
-    if (o.inputs.empty()) throw zt::InvalidArgument("no input files (see --help)");
+    if (o.inputs.empty())
+        throw zt::InvalidArgument("no input files (see --help)");
     return true;
 }
 
 void make_dir(const std::string& d) {
-    if (d.empty()) return;
+    if (d.empty())
+        return;
     if (::mkdir(d.c_str(), 0777) != 0 && errno != EEXIST)
         throw zt::IoError(d + ": mkdir: " + std::strerror(errno), errno);
 }
@@ -281,7 +306,8 @@ void make_dir(const std::string& d) {
 int main(int argc, char** argv) {
     Options o;
     try {
-        if (!parse(argc, argv, o)) return 0;
+        if (!parse(argc, argv, o))
+            return 0;
         make_dir(o.draw_dir);
         make_dir(o.debug_dir);
     } catch (const zt::Error& e) {
@@ -304,16 +330,20 @@ int main(int argc, char** argv) {
     }
     int failed = 0;
     auto one = [&](const std::string& name, int frame, const cv::Mat& gray) {
-        const zt::GrayView g{gray.data, gray.cols, gray.rows, static_cast<std::ptrdiff_t>(gray.step)};
+        const zt::GrayView g{gray.data, gray.cols, gray.rows,
+                             static_cast<std::ptrdiff_t>(gray.step)};
         const std::vector<zt::Detection>& dets = src->detect(*det, g);
         if (o.json)
             print_json(name, frame, gray, src->description(), *det, dets, o.pose);
         else
             print_text(name, frame, *det, dets, gray, o.pose);
         std::string out = base_name(name);
-        if (frame >= 0) out += "-" + std::to_string(frame);
-        if (!o.draw_dir.empty()) draw(o.draw_dir, out, gray, dets, o.pose);
-        if (!o.debug_dir.empty()) write_debug(o.debug_dir, out, *det);
+        if (frame >= 0)
+            out += "-" + std::to_string(frame);
+        if (!o.draw_dir.empty())
+            draw(o.draw_dir, out, gray, dets, o.pose);
+        if (!o.debug_dir.empty())
+            write_debug(o.debug_dir, out, *det);
     };
     for (const std::string& path : o.inputs) {
         try {
@@ -321,13 +351,15 @@ int main(int argc, char** argv) {
             if (::stat(path.c_str(), &st) != 0)
                 throw zt::IoError(path + ": " + std::strerror(errno), errno);
             cv::Mat gray;
-            if (is_image_name(path)) gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
+            if (is_image_name(path))
+                gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
             if (!gray.empty()) {
                 one(path, -1, gray);
                 continue;
             }
             cv::VideoCapture cap(path);
-            if (!cap.isOpened()) throw zt::IoError(path + ": not an image or video OpenCV can read");
+            if (!cap.isOpened())
+                throw zt::IoError(path + ": not an image or video OpenCV can read");
             const double total = cap.get(cv::CAP_PROP_FRAME_COUNT);
             cv::Mat frame;
             int n = 0;
@@ -336,19 +368,22 @@ int main(int argc, char** argv) {
                     gray = frame;
                 else
                     cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
-                if (!gray.isContinuous()) gray = gray.clone();
+                if (!gray.isContinuous())
+                    gray = gray.clone();
                 one(path, n, gray);
                 n++;
                 if (total > 0) {
                     const int pct = static_cast<int>(100.0 * n / total);
-                    std::fprintf(stderr, "\r%s: [%-40.*s] %3d%% %d/%d", path.c_str(), pct * 40 / 100,
-                                 "########################################", pct, n, static_cast<int>(total));
+                    std::fprintf(stderr, "\r%s: [%-40.*s] %3d%% %d/%d", path.c_str(),
+                                 pct * 40 / 100, "########################################", pct, n,
+                                 static_cast<int>(total));
                 } else {
                     std::fprintf(stderr, "\r%s: frame %d", path.c_str(), n);
                 }
             }
             std::fprintf(stderr, "\n");
-            if (n == 0) throw zt::IoError(path + ": no frames could be decoded");
+            if (n == 0)
+                throw zt::IoError(path + ": no frames could be decoded");
         } catch (const std::exception& e) {
             std::fprintf(stderr, "zynqtag-detect: %s\n", e.what());
             failed++;

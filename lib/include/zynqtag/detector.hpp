@@ -115,14 +115,14 @@ struct DetectorParams {
 struct Detection {
     const char* family = nullptr;  // TagFamily::name, lives as long as the Detector
     int id = -1;
-    int hamming = 0;               // bits corrected
-    float margin = 0;              // decision margin, gray levels
+    int hamming = 0;   // bits corrected
+    float margin = 0;  // decision margin, gray levels
     double center[2] = {0, 0};
     // apriltag 3's order and convention: counter-clockwise on the image,
     // corners[0] = tag's (-1, 1) (bottom left of an upright tag), pixel (x, y)
     // covers [x, x+1) x [y, y+1).
     double corners[4][2] = {};
-    double H[9] = {};              // tag (-1..1) to image, row-major, apriltag 3's
+    double H[9] = {};  // tag (-1..1) to image, row-major, apriltag 3's
 };
 
 // Per-frame statistics, as apriltag 3's timeprofile: one entry per stage.
@@ -141,7 +141,7 @@ struct DetectorStats {
 };
 
 class Detector {
-public:
+  public:
     // Families by name, as family_names() lists them.
     explicit Detector(const std::vector<std::string>& families = {"tag36h11"},
                       const DetectorParams& params = {});
@@ -167,7 +167,7 @@ public:
     // ("edges", "clusters", "segments", "quads"), 8-bit gray, or empty.
     GrayView debug_image(const std::string& stage) const;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

@@ -13,12 +13,12 @@ namespace zt {
 // the detector finds (the border); cells outside the border have negative
 // or >= width_at_border coordinates (tagStandard41h12, tagCircle21h7, ...).
 struct TagFamily {
-    std::string name;             // "tag36h11"
-    int nbits = 0;                // bits per code
-    int min_hamming = 0;          // minimum distance between two codes (the "h11")
-    int width_at_border = 0;      // cells across the border square (the quad)
-    int total_width = 0;          // cells across the whole tag
-    bool reversed_border = false; // border lighter than its outside (white quad on black)
+    std::string name;              // "tag36h11"
+    int nbits = 0;                 // bits per code
+    int min_hamming = 0;           // minimum distance between two codes (the "h11")
+    int width_at_border = 0;       // cells across the border square (the quad)
+    int total_width = 0;           // cells across the whole tag
+    bool reversed_border = false;  // border lighter than its outside (white quad on black)
     std::vector<uint64_t> codes;
     std::vector<int> bit_x;
     std::vector<int> bit_y;

@@ -36,7 +36,7 @@ struct DecodeScratch {
 };
 
 class FamilyDecoder {
-public:
+  public:
     FamilyDecoder(const TagFamily& f, int max_hamming);
 
     // c: the quad's corners counter-clockwise on the image, c[0] taken as the
@@ -52,7 +52,7 @@ public:
     // Best code within max_hamming of word: id and distance, or false.
     bool lookup(uint64_t word, int& id, int& hamming) const;
 
-private:
+  private:
     const TagFamily* f_;
     int max_hamming_;
     int min_coord_;

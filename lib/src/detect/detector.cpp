@@ -25,14 +25,25 @@
 namespace zt {
 
 const char* const DetectorStats::kStageNames[DetectorStats::kStages] = {
-    "planes", "edges", "sort", "unionfind", "clusters",
-    "segments", "chains", "quads", "decode", "reconcile"};
+    "planes",   "edges",  "sort",  "unionfind", "clusters",
+    "segments", "chains", "quads", "decode",    "reconcile"};
 
 namespace {
 
 using detail::Vec2;
 
-enum Stage { kPlanes, kEdges, kSort, kUnionFind, kClusters, kSegments, kChains, kQuads, kDecode, kReconcile };
+enum Stage {
+    kPlanes,
+    kEdges,
+    kSort,
+    kUnionFind,
+    kClusters,
+    kSegments,
+    kChains,
+    kQuads,
+    kDecode,
+    kReconcile
+};
 
 constexpr uint32_t kNone = 0xFFFFFFFFu;
 constexpr double kPi = 3.14159265358979323846;
@@ -43,15 +54,15 @@ constexpr int kGridCell = 8;  // chain search grid, pixels
 struct Node {
     uint32_t parent;
     uint32_t size;
-    int32_t tmin, tmax;  // theta span, binary angle, unwrapped
-    uint16_t mmin, mmax; // magnitude span, Q9.4
-    uint32_t label;      // cluster number once clustered, else kNone
+    int32_t tmin, tmax;   // theta span, binary angle, unwrapped
+    uint16_t mmin, mmax;  // magnitude span, Q9.4
+    uint32_t label;       // cluster number once clustered, else kNone
 };
 
 struct Segment {
-    Vec2 p0, p1;      // p0 -> p1: the gradient (dark to light) points to its left
-                      // in image coordinates, i.e. along (-dy, dx)
-    double theta;     // direction of p0 -> p1, radians (-pi, pi]
+    Vec2 p0, p1;   // p0 -> p1: the gradient (dark to light) points to its left
+                   // in image coordinates, i.e. along (-dy, dx)
+    double theta;  // direction of p0 -> p1, radians (-pi, pi]
     double length;
     uint32_t child_begin[2];
     uint32_t child_count[2];  // [0]: dark-inside turns, [1]: light-inside turns
@@ -74,7 +85,7 @@ template <class T>
 class Buffer {
     static_assert(std::is_trivially_default_constructible<T>::value, "trivial elements only");
 
-public:
+  public:
     void resize(size_t n) {
         if (n > cap_) {
             p_.reset(new T[n]);
@@ -85,7 +96,7 @@ public:
     const T& operator[](size_t i) const { return p_[i]; }
     T* data() { return p_.get(); }
 
-private:
+  private:
     std::unique_ptr<T[]> p_;
     size_t cap_ = 0;
 };
@@ -97,8 +108,10 @@ double ms_since(Clock::time_point t0) {
 }
 
 inline double wrap_pi(double a) {
-    while (a > kPi) a -= 2 * kPi;
-    while (a <= -kPi) a += 2 * kPi;
+    while (a > kPi)
+        a -= 2 * kPi;
+    while (a <= -kPi)
+        a += 2 * kPi;
     return a;
 }
 
@@ -127,9 +140,9 @@ struct Detector::Impl {
     // frame-size state
     int W = 0, H = 0;
     PlaneSet planes;
-    Buffer<uint32_t> code;      // per pixel: 4 packed edge costs, 0xFF = none
-    std::vector<uint32_t> hist;      // per band: counting-sort histogram
-    Buffer<uint32_t> edges;     // sorted edges: pixel * 4 + neighbour
+    Buffer<uint32_t> code;       // per pixel: 4 packed edge costs, 0xFF = none
+    std::vector<uint32_t> hist;  // per band: counting-sort histogram
+    Buffer<uint32_t> edges;      // sorted edges: pixel * 4 + neighbour
     Buffer<Node> nodes;
     Buffer<uint32_t> ccount, cstart;  // per cluster
     Buffer<uint32_t> tmp_xy, tmp_lab, points;
@@ -157,46 +170,66 @@ struct Detector::Impl {
     Impl(const std::vector<std::string>& names, const DetectorParams& params)
         : p(params), pool(std::max(1, params.threads)) {
         check_params();
-        if (names.empty()) throw InvalidArgument("Detector: no tag family given");
+        if (names.empty())
+            throw InvalidArgument("Detector: no tag family given");
         for (const std::string& n : names) {
             bool dup = false;
-            for (const TagFamily& f : fams) dup |= f.name == n;
-            if (!dup) fams.push_back(load_family(n));
+            for (const TagFamily& f : fams)
+                dup |= f.name == n;
+            if (!dup)
+                fams.push_back(load_family(n));
         }
         decoders.reserve(fams.size());
         int maxw = 0;
         for (const TagFamily& f : fams) {
-            decoders.emplace_back(f, detail::FamilyDecoder::safe_hamming(f, p.max_hamming, p.max_false_accept));
+            decoders.emplace_back(
+                f, detail::FamilyDecoder::safe_hamming(f, p.max_hamming, p.max_false_accept));
             need_pol[f.reversed_border ? 1 : 0] = true;
             maxw = std::max(maxw, f.total_width);
         }
         coefs = blur_coefs_for_sigma(p.sigma);
         cpu.resize(pool.threads());
         scratch.resize(pool.threads());
-        for (detail::DecodeScratch& s : scratch) s.resize(maxw);
+        for (detail::DecodeScratch& s : scratch)
+            s.resize(maxw);
         bands = pool.threads() == 1 ? 1 : pool.threads() * 8;
         hist.resize(static_cast<size_t>(bands) * (p.edge_weight_scale + 1));
     }
 
     void check_params() const {
-        auto bad = [](const std::string& what) { throw InvalidArgument("DetectorParams: " + what); };
-        if (!(p.sigma >= 0 && p.sigma <= 2)) bad("sigma must be within 0..2");
-        if (p.min_mag < 1 || p.min_mag > static_cast<int>(ZT_MAG_MAX)) bad("min_mag must be 1..5770");
-        if (p.max_edge_cost < 1 || p.max_edge_cost > 32768) bad("max_edge_cost must be 1..32768");
-        if (p.edge_weight_scale < 1 || p.edge_weight_scale > 254) bad("edge_weight_scale must be 1..254");
-        if (p.theta_thresh < 0 || p.mag_thresh < 0) bad("theta_thresh and mag_thresh must be >= 0");
-        if (p.min_cluster_pixels < 2) bad("min_cluster_pixels must be >= 2");
-        if (!(p.min_segment_length >= 0) || !(p.chain_radius_frac >= 0) || !(p.chain_radius_px >= 0))
+        auto bad = [](const std::string& what) {
+            throw InvalidArgument("DetectorParams: " + what);
+        };
+        if (!(p.sigma >= 0 && p.sigma <= 2))
+            bad("sigma must be within 0..2");
+        if (p.min_mag < 1 || p.min_mag > static_cast<int>(ZT_MAG_MAX))
+            bad("min_mag must be 1..5770");
+        if (p.max_edge_cost < 1 || p.max_edge_cost > 32768)
+            bad("max_edge_cost must be 1..32768");
+        if (p.edge_weight_scale < 1 || p.edge_weight_scale > 254)
+            bad("edge_weight_scale must be 1..254");
+        if (p.theta_thresh < 0 || p.mag_thresh < 0)
+            bad("theta_thresh and mag_thresh must be >= 0");
+        if (p.min_cluster_pixels < 2)
+            bad("min_cluster_pixels must be >= 2");
+        if (!(p.min_segment_length >= 0) || !(p.chain_radius_frac >= 0) ||
+            !(p.chain_radius_px >= 0))
             bad("segment lengths and chain radii must be >= 0");
-        if (!(p.min_quad_edge >= 0) || !(p.max_aspect >= 1)) bad("min_quad_edge >= 0, max_aspect >= 1");
-        if (p.max_hamming < 0 || p.max_hamming > 3) bad("max_hamming must be 0..3");
-        if (!(p.max_false_accept >= 0 && p.max_false_accept <= 1)) bad("max_false_accept must be 0..1");
-        if (!(p.decode_sharpening >= 0 && p.decode_sharpening <= 2)) bad("decode_sharpening must be 0..2");
-        if (p.threads < 1 || p.threads > 64) bad("threads must be 1..64");
+        if (!(p.min_quad_edge >= 0) || !(p.max_aspect >= 1))
+            bad("min_quad_edge >= 0, max_aspect >= 1");
+        if (p.max_hamming < 0 || p.max_hamming > 3)
+            bad("max_hamming must be 0..3");
+        if (!(p.max_false_accept >= 0 && p.max_false_accept <= 1))
+            bad("max_false_accept must be 0..1");
+        if (!(p.decode_sharpening >= 0 && p.decode_sharpening <= 2))
+            bad("decode_sharpening must be 0..2");
+        if (p.threads < 1 || p.threads > 64)
+            bad("threads must be 1..64");
     }
 
     void setup(int w, int h) {
-        if (w == W && h == H) return;
+        if (w == W && h == H)
+            return;
         W = w;
         H = h;
         const size_t n = static_cast<size_t>(w) * h;
@@ -244,7 +277,8 @@ struct Detector::Impl {
         if (gray.width != planes_w || gray.height != planes_h) {
             // every worker's CpuPlanes sizes its scratch lines now, whichever
             // tasks it takes later, so later frames of this size allocate nothing
-            for (CpuPlanes& c : cpu) c.compute_rows(gray, coefs, out, 0, 1);
+            for (CpuPlanes& c : cpu)
+                c.compute_rows(gray, coefs, out, 0, 1);
             planes_w = gray.width;
             planes_h = gray.height;
         }
@@ -253,15 +287,17 @@ struct Detector::Impl {
             return;
         }
         PlanesTask t{this, &gray, pool.threads() * 4};
-        pool.run(t.tasks,
-                 [](void* ctx, int task, int worker) {
-                     auto* pt = static_cast<PlanesTask*>(ctx);
-                     const int h = pt->gray->height;
-                     const int y0 = static_cast<int>(static_cast<long long>(h) * task / pt->tasks);
-                     const int y1 = static_cast<int>(static_cast<long long>(h) * (task + 1) / pt->tasks);
-                     pt->self->cpu[worker].compute_rows(*pt->gray, pt->self->coefs, pt->self->planes.out(), y0, y1);
-                 },
-                 &t);
+        pool.run(
+            t.tasks,
+            [](void* ctx, int task, int worker) {
+                auto* pt = static_cast<PlanesTask*>(ctx);
+                const int h = pt->gray->height;
+                const int y0 = static_cast<int>(static_cast<long long>(h) * task / pt->tasks);
+                const int y1 = static_cast<int>(static_cast<long long>(h) * (task + 1) / pt->tasks);
+                pt->self->cpu[worker].compute_rows(*pt->gray, pt->self->coefs,
+                                                   pt->self->planes.out(), y0, y1);
+            },
+            &t);
     }
 
     // ----------------------------------------------------------------- edges
@@ -295,11 +331,14 @@ struct Detector::Impl {
                 uint32_t packed = kNone;
                 for (int k = 0; k < 4; k++) {
                     const int nx = x + dx[k], ny = y + dy[k];
-                    if (nx < 0 || nx >= W || ny >= H) continue;
-                    if (in.mag.at(nx, ny) < min_mag) continue;
-                    const int d = std::abs(static_cast<int>(static_cast<int16_t>(
-                        static_cast<uint16_t>(in.theta.at(nx, ny) - t[x]))));
-                    if (d > maxc) continue;
+                    if (nx < 0 || nx >= W || ny >= H)
+                        continue;
+                    if (in.mag.at(nx, ny) < min_mag)
+                        continue;
+                    const int d = std::abs(static_cast<int>(
+                        static_cast<int16_t>(static_cast<uint16_t>(in.theta.at(nx, ny) - t[x]))));
+                    if (d > maxc)
+                        continue;
                     // original: (int)(thetaErr / maxEdgeCost * WEIGHT_SCALE)
                     const uint32_t cost = static_cast<uint32_t>(d * S / maxc);
                     packed &= ~(0xFFu << (8 * k));
@@ -321,11 +360,13 @@ struct Detector::Impl {
             const uint32_t* c = &code[static_cast<size_t>(y) * W];
             for (int x = 0; x < W; x++) {
                 const uint32_t packed = c[x];
-                if (packed == kNone) continue;
+                if (packed == kNone)
+                    continue;
                 const uint32_t idx = static_cast<uint32_t>(y) * W + x;
                 for (int k = 0; k < 4; k++) {
                     const uint32_t cost = (packed >> (8 * k)) & 0xFFu;
-                    if (cost == 0xFFu) continue;
+                    if (cost == 0xFFu)
+                        continue;
                     edges[pos[cost]++] = idx * 4 + k;
                 }
             }
@@ -379,7 +420,8 @@ struct Detector::Impl {
             const uint32_t a = edges[e] >> 2;
             const uint32_t b = static_cast<uint32_t>(a + off[edges[e] & 3]);
             uint32_t ra = find_root(nd, a), rb = find_root(nd, b);
-            if (ra == rb) continue;
+            if (ra == rb)
+                continue;
             const Node& A = nd[ra];
             const Node& B = nd[rb];
             const int32_t costa = A.tmax - A.tmin, costb = B.tmax - B.tmin;
@@ -389,16 +431,20 @@ struct Detector::Impl {
             const int32_t bshift = (d2 - w2) / 2;
             int32_t tmin = std::min(A.tmin, B.tmin + bshift);
             int32_t tmax = std::max(A.tmax, B.tmax + bshift);
-            if (tmax - tmin > 65536) tmax = tmin + 65536;
+            if (tmax - tmin > 65536)
+                tmax = tmin + 65536;
             const int64_t sz = static_cast<int64_t>(A.size) + B.size;
             const int64_t costab = tmax - tmin;
-            if ((costab - std::min(costa, costb)) * sz > kt) continue;
+            if ((costab - std::min(costa, costb)) * sz > kt)
+                continue;
             const uint16_t mmin = std::min(A.mmin, B.mmin), mmax = std::max(A.mmax, B.mmax);
             auto sq = [](uint16_t v) { return static_cast<int64_t>(v) * v; };
             const int64_t ma = sq(A.mmax) - sq(A.mmin), mb = sq(B.mmax) - sq(B.mmin);
-            if ((sq(mmax) - sq(mmin) - std::min(ma, mb)) * sz > km) continue;
+            if ((sq(mmax) - sq(mmin) - std::min(ma, mb)) * sz > km)
+                continue;
             // union by size
-            if (A.size < B.size) std::swap(ra, rb);
+            if (A.size < B.size)
+                std::swap(ra, rb);
             Node& R = nd[ra];
             nd[rb].parent = ra;
             R.size = static_cast<uint32_t>(sz);
@@ -421,9 +467,11 @@ struct Detector::Impl {
         for (int y = 0; y < H; y++) {
             const uint16_t* m = in.mag.row(y);
             for (int x = 0; x < W; x++) {
-                if (m[x] < p.min_mag) continue;
+                if (m[x] < p.min_mag)
+                    continue;
                 const uint32_t r = find_root(nd, static_cast<uint32_t>(y) * W + x);
-                if (nd[r].size < minpix) continue;
+                if (nd[r].size < minpix)
+                    continue;
                 uint32_t lab = nd[r].label;
                 if (lab == kNone) {
                     lab = nd[r].label = ncl++;
@@ -442,7 +490,8 @@ struct Detector::Impl {
             ccount[c] = cstart[c];  // fill pointer
         }
         cstart[ncl] = s;
-        for (uint32_t i = 0; i < k; i++) points[ccount[tmp_lab[i]]++] = tmp_xy[i];
+        for (uint32_t i = 0; i < k; i++)
+            points[ccount[tmp_lab[i]]++] = tmp_xy[i];
         nclusters = static_cast<int>(ncl);
     }
 
@@ -480,8 +529,10 @@ struct Detector::Impl {
             tmax = std::max(tmax, t);
         }
         const double len = tmax - tmin;
-        if (!(len >= p.min_segment_length) || len <= 0) return;
-        const uint16_t tb = static_cast<uint16_t>(static_cast<int32_t>(std::lround(std::atan2(dy, dx) * (32768.0 / kPi))));
+        if (!(len >= p.min_segment_length) || len <= 0)
+            return;
+        const uint16_t tb = static_cast<uint16_t>(
+            static_cast<int32_t>(std::lround(std::atan2(dy, dx) * (32768.0 / kPi))));
         double flip = 0, noflip = 0;
         for (uint32_t i = b; i < e; i++) {
             const int x = points[i] & 0xFFFF, y = points[i] >> 16;
@@ -515,19 +566,23 @@ struct Detector::Impl {
             int tasks;
         } ctx{this, std::min(nclusters, pool.threads() * 10)};
         if (nclusters > 0) {
-            pool.run(ctx.tasks,
-                     [](void* c, int task, int) {
-                         auto* x = static_cast<Ctx*>(c);
-                         const int n = x->self->nclusters;
-                         const int b = static_cast<int>(static_cast<long long>(n) * task / x->tasks);
-                         const int e = static_cast<int>(static_cast<long long>(n) * (task + 1) / x->tasks);
-                         for (int i = b; i < e; i++) x->self->fit_cluster(i);
-                     },
-                     &ctx);
+            pool.run(
+                ctx.tasks,
+                [](void* c, int task, int) {
+                    auto* x = static_cast<Ctx*>(c);
+                    const int n = x->self->nclusters;
+                    const int b = static_cast<int>(static_cast<long long>(n) * task / x->tasks);
+                    const int e =
+                        static_cast<int>(static_cast<long long>(n) * (task + 1) / x->tasks);
+                    for (int i = b; i < e; i++)
+                        x->self->fit_cluster(i);
+                },
+                &ctx);
         }
         int ns = 0;
         for (int c = 0; c < nclusters; c++)
-            if (fits[c].valid) segs[ns++] = fits[c].seg;
+            if (fits[c].valid)
+                segs[ns++] = fits[c].seg;
         return ns;
     }
 
@@ -565,27 +620,37 @@ struct Detector::Impl {
         for (int i = 0; i < ns; i++) {
             Segment& par = segs[i];
             const double r = p.chain_radius_frac * par.length + p.chain_radius_px;
-            const int x0 = std::clamp(static_cast<int>(std::floor((par.p1.x - r) / kGridCell)), 0, gw - 1);
-            const int x1 = std::clamp(static_cast<int>(std::floor((par.p1.x + r) / kGridCell)), 0, gw - 1);
-            const int y0 = std::clamp(static_cast<int>(std::floor((par.p1.y - r) / kGridCell)), 0, gh - 1);
-            const int y1 = std::clamp(static_cast<int>(std::floor((par.p1.y + r) / kGridCell)), 0, gh - 1);
+            const int x0 =
+                std::clamp(static_cast<int>(std::floor((par.p1.x - r) / kGridCell)), 0, gw - 1);
+            const int x1 =
+                std::clamp(static_cast<int>(std::floor((par.p1.x + r) / kGridCell)), 0, gw - 1);
+            const int y0 =
+                std::clamp(static_cast<int>(std::floor((par.p1.y - r) / kGridCell)), 0, gh - 1);
+            const int y1 =
+                std::clamp(static_cast<int>(std::floor((par.p1.y + r) / kGridCell)), 0, gh - 1);
             for (int pol = 0; pol < 2; pol++) {
                 par.child_begin[pol] = static_cast<uint32_t>(nch);
                 par.child_count[pol] = 0;
-                if (!need_pol[pol]) continue;
+                if (!need_pol[pol])
+                    continue;
                 for (int cy = y0; cy <= y1; cy++) {
                     for (int cx = x0; cx <= x1; cx++) {
                         const size_t cell = static_cast<size_t>(cy) * gw + cx;
                         for (uint32_t k = gstart[cell]; k < gstart[cell + 1]; k++) {
                             const uint32_t j = gids[k];
-                            if (j == static_cast<uint32_t>(i)) continue;
+                            if (j == static_cast<uint32_t>(i))
+                                continue;
                             const Segment& ch = segs[j];
-                            if (detail::dist(ch.p0, par.p1) > r) continue;
+                            if (detail::dist(ch.p0, par.p1) > r)
+                                continue;
                             const double turn = wrap_pi(ch.theta - par.theta);
-                            if (pol == 0 ? turn >= 0 : turn <= 0) continue;
+                            if (pol == 0 ? turn >= 0 : turn <= 0)
+                                continue;
                             Vec2 q;
-                            if (!detail::intersect(par.p0, par.p1, ch.p0, ch.p1, q)) continue;
-                            if (std::max(detail::dist(q, par.p1), detail::dist(q, ch.p0)) > par.length)
+                            if (!detail::intersect(par.p0, par.p1, ch.p0, ch.p1, q))
+                                continue;
+                            if (std::max(detail::dist(q, par.p1), detail::dist(q, ch.p0)) >
+                                par.length)
                                 continue;
                             if (nch >= max_children) {
                                 stats_children_dropped++;
@@ -605,7 +670,8 @@ struct Detector::Impl {
 
     bool has_child(const Segment& s, int pol, uint32_t j) const {
         for (uint32_t k = 0; k < s.child_count[pol]; k++)
-            if (children[s.child_begin[pol] + k] == j) return true;
+            if (children[s.child_begin[pol] + k] == j)
+                return true;
         return false;
     }
 
@@ -616,30 +682,36 @@ struct Detector::Impl {
         size_t nq = 0;
         for (int i = 0; i < ns; i++) {
             for (int pol = 0; pol < 2; pol++) {
-                if (!need_pol[pol]) continue;
+                if (!need_pol[pol])
+                    continue;
                 const Segment& s0 = segs[i];
                 const uint32_t* c0 = &children[s0.child_begin[pol]];
                 for (uint32_t a = 0; a < s0.child_count[pol]; a++) {
                     const uint32_t j1 = c0[a];
                     const Segment& s1 = segs[j1];
-                    if (s1.theta > s0.theta) continue;
+                    if (s1.theta > s0.theta)
+                        continue;
                     const uint32_t* c1 = &children[s1.child_begin[pol]];
                     for (uint32_t b = 0; b < s1.child_count[pol]; b++) {
                         const uint32_t j2 = c1[b];
                         const Segment& s2 = segs[j2];
-                        if (j2 == static_cast<uint32_t>(i) || s2.theta > s0.theta) continue;
+                        if (j2 == static_cast<uint32_t>(i) || s2.theta > s0.theta)
+                            continue;
                         const uint32_t* c2 = &children[s2.child_begin[pol]];
                         for (uint32_t c = 0; c < s2.child_count[pol]; c++) {
                             const uint32_t j3 = c2[c];
                             const Segment& s3 = segs[j3];
-                            if (j3 == static_cast<uint32_t>(i) || j3 == j1 || s3.theta > s0.theta) continue;
-                            if (!has_child(s3, pol, static_cast<uint32_t>(i))) continue;
+                            if (j3 == static_cast<uint32_t>(i) || j3 == j1 || s3.theta > s0.theta)
+                                continue;
+                            if (!has_child(s3, pol, static_cast<uint32_t>(i)))
+                                continue;
                             if (nq >= max_quads) {
                                 stats_quads_dropped++;
                                 continue;
                             }
                             const Segment* path[4] = {&s0, &s1, &s2, &s3};
-                            if (make_quad(path, pol, quads[nq])) nq++;
+                            if (make_quad(path, pol, quads[nq]))
+                                nq++;
                         }
                     }
                 }
@@ -654,7 +726,8 @@ struct Detector::Impl {
         for (int k = 0; k < 4; k++) {
             const Segment& a = *path[k];
             const Segment& b = *path[(k + 1) & 3];
-            if (!detail::intersect(a.p0, a.p1, b.p0, b.p1, c[k])) return false;
+            if (!detail::intersect(a.p0, a.p1, b.p0, b.p1, c[k]))
+                return false;
         }
         double tt = 0;
         double t[4];
@@ -663,23 +736,30 @@ struct Detector::Impl {
             const Vec2& v = c[(k + 1) & 3];
             t[k] = std::atan2(v.y - u.y, v.x - u.x);
         }
-        for (int k = 0; k < 4; k++) tt += wrap_pi(t[(k + 1) & 3] - t[k]);
+        for (int k = 0; k < 4; k++)
+            tt += wrap_pi(t[(k + 1) & 3] - t[k]);
         // -2 pi for a dark-inside loop, +2 pi for light-inside (loose, as the original)
-        if (pol == 0 ? (tt < -7 || tt > -5) : (tt > 7 || tt < 5)) return false;
-        const double d[6] = {detail::dist(c[0], c[1]), detail::dist(c[1], c[2]), detail::dist(c[2], c[3]),
-                             detail::dist(c[3], c[0]), detail::dist(c[0], c[2]), detail::dist(c[1], c[3])};
+        if (pol == 0 ? (tt < -7 || tt > -5) : (tt > 7 || tt < 5))
+            return false;
+        const double d[6] = {detail::dist(c[0], c[1]), detail::dist(c[1], c[2]),
+                             detail::dist(c[2], c[3]), detail::dist(c[3], c[0]),
+                             detail::dist(c[0], c[2]), detail::dist(c[1], c[3])};
         for (double v : d)
-            if (v < p.min_quad_edge) return false;
+            if (v < p.min_quad_edge)
+                return false;
         const double dmax = std::max(std::max(d[0], d[1]), std::max(d[2], d[3]));
         const double dmin = std::min(std::min(d[0], d[1]), std::min(d[2], d[3]));
-        if (dmax > dmin * p.max_aspect) return false;
+        if (dmax > dmin * p.max_aspect)
+            return false;
         // counter-clockwise on the image, from the top-left-most corner of the
         // chain: dark-inside chains already are; light-inside ones are reversed
         q.light_inside = pol == 1;
         if (pol == 0) {
-            for (int k = 0; k < 4; k++) q.p[k] = c[k];
+            for (int k = 0; k < 4; k++)
+                q.p[k] = c[k];
         } else {
-            for (int k = 0; k < 4; k++) q.p[k] = c[(4 - k) & 3];
+            for (int k = 0; k < 4; k++)
+                q.p[k] = c[(4 - k) & 3];
         }
         return true;
     }
@@ -690,13 +770,18 @@ struct Detector::Impl {
         Quad& q = quads[qi];
         const int nf = static_cast<int>(fams.size());
         detail::QuadResult* res = &results[static_cast<size_t>(qi) * nf];
-        for (int f = 0; f < nf; f++) res[f].valid = false;
+        for (int f = 0; f < nf; f++)
+            res[f].valid = false;
         Vec2 c[4];
-        for (int k = 0; k < 4; k++) c[k] = q.p[k];
-        if (p.refine_edges) detail::refine_quad(img, c, q.light_inside);
-        for (int k = 0; k < 4; k++) q.p[k] = c[k];
+        for (int k = 0; k < 4; k++)
+            c[k] = q.p[k];
+        if (p.refine_edges)
+            detail::refine_quad(img, c, q.light_inside);
+        for (int k = 0; k < 4; k++)
+            q.p[k] = c[k];
         for (int f = 0; f < nf; f++) {
-            if (fams[f].reversed_border != q.light_inside) continue;
+            if (fams[f].reversed_border != q.light_inside)
+                continue;
             decoders[f].decode(img, c, p.decode_sharpening, scratch[worker], res[f]);
         }
     }
@@ -706,15 +791,19 @@ struct Detector::Impl {
             Impl* self;
             int nq, tasks;
         } ctx{this, nq, std::min(nq, pool.threads() * 10)};
-        if (nq == 0) return;
-        pool.run(ctx.tasks,
-                 [](void* cx, int task, int worker) {
-                     auto* x = static_cast<Ctx*>(cx);
-                     const int b = static_cast<int>(static_cast<long long>(x->nq) * task / x->tasks);
-                     const int e = static_cast<int>(static_cast<long long>(x->nq) * (task + 1) / x->tasks);
-                     for (int i = b; i < e; i++) x->self->quad_task(i, worker);
-                 },
-                 &ctx);
+        if (nq == 0)
+            return;
+        pool.run(
+            ctx.tasks,
+            [](void* cx, int task, int worker) {
+                auto* x = static_cast<Ctx*>(cx);
+                const int b = static_cast<int>(static_cast<long long>(x->nq) * task / x->tasks);
+                const int e =
+                    static_cast<int>(static_cast<long long>(x->nq) * (task + 1) / x->tasks);
+                for (int i = b; i < e; i++)
+                    x->self->quad_task(i, worker);
+            },
+            &ctx);
     }
 
     // ------------------------------------------------------------- reconcile
@@ -731,7 +820,8 @@ struct Detector::Impl {
         for (int qi = 0; qi < nq; qi++) {
             for (int f = 0; f < nf; f++) {
                 const detail::QuadResult& r = results[static_cast<size_t>(qi) * nf + f];
-                if (!r.valid || r.margin < p.min_margin) continue;
+                if (!r.valid || r.margin < p.min_margin)
+                    continue;
                 Detection d;
                 d.family = fams[f].name.c_str();
                 d.id = r.id;
@@ -745,17 +835,22 @@ struct Detector::Impl {
                 d.center[0] = r.center.x;
                 d.center[1] = r.center.y;
                 double per = 0;
-                for (int k = 0; k < 4; k++) per += detail::dist(r.corners[k], r.corners[(k + 1) & 3]);
+                for (int k = 0; k < 4; k++)
+                    per += detail::dist(r.corners[k], r.corners[(k + 1) & 3]);
                 const double radius = per / 16;
                 bool fresh = true;
                 for (Detection& o : dets) {
-                    const double dd = std::hypot(o.center[0] - d.center[0], o.center[1] - d.center[1]);
-                    if (dd >= radius) continue;
+                    const double dd =
+                        std::hypot(o.center[0] - d.center[0], o.center[1] - d.center[1]);
+                    if (dd >= radius)
+                        continue;
                     fresh = false;
-                    if (d.hamming < o.hamming || (d.hamming == o.hamming && d.margin > o.margin)) o = d;
+                    if (d.hamming < o.hamming || (d.hamming == o.hamming && d.margin > o.margin))
+                        o = d;
                     break;
                 }
-                if (fresh) dets.push_back(d);
+                if (fresh)
+                    dets.push_back(d);
             }
         }
     }
@@ -769,7 +864,8 @@ struct Detector::Impl {
         for (int y = 0; y < H; y++) {
             for (int x = 0; x < W; x++) {
                 const uint32_t c = code[static_cast<size_t>(y) * W + x];
-                if (c != kNone) dbg_edges.view().at(x, y) = (c & 0xFFu) == 0xFFu ? 96 : 255;
+                if (c != kNone)
+                    dbg_edges.view().at(x, y) = (c & 0xFFu) == 0xFFu ? 96 : 255;
             }
         }
         for (int cl = 0; cl < nclusters; cl++) {
@@ -790,7 +886,8 @@ struct Detector::Impl {
             detail::draw_line(sv, segs[i].p1, segs[i].p1, 255);
         }
         for (int i = 0; i < nq; i++)
-            for (int k = 0; k < 4; k++) detail::draw_line(qv, quads[i].p[k], quads[i].p[(k + 1) & 3], 255);
+            for (int k = 0; k < 4; k++)
+                detail::draw_line(qv, quads[i].p[k], quads[i].p[(k + 1) & 3], 255);
     }
 
     // ----------------------------------------------------------------- frame
@@ -798,13 +895,15 @@ struct Detector::Impl {
     void run(const GrayView& gray, const PlanesIn& pl) {
         const Clock::time_point t_all = Clock::now();
         const int w = pl.mag.width, h = pl.mag.height;
-        if (pl.mag.empty() || pl.theta.empty()) throw InvalidArgument("Detector: magnitude and theta planes are required");
+        if (pl.mag.empty() || pl.theta.empty())
+            throw InvalidArgument("Detector: magnitude and theta planes are required");
         if (w < ZT_MIN_WIDTH || h < ZT_MIN_HEIGHT || w > ZT_MAX_WIDTH || h > ZT_MAX_HEIGHT)
             throw InvalidArgument("Detector: frame " + std::to_string(w) + "x" + std::to_string(h) +
                                   " outside 16..2048");
         if (pl.theta.width != w || pl.theta.height != h)
             throw InvalidArgument("Detector: theta plane size differs from magnitude plane");
-        if (pl.mag.stride < static_cast<std::ptrdiff_t>(2 * w) || pl.theta.stride < static_cast<std::ptrdiff_t>(2 * w))
+        if (pl.mag.stride < static_cast<std::ptrdiff_t>(2 * w) ||
+            pl.theta.stride < static_cast<std::ptrdiff_t>(2 * w))
             throw InvalidArgument("Detector: plane stride shorter than a line");
         if (!gray.empty()) {
             if (gray.width != w || gray.height != h || gray.stride < w)
@@ -812,7 +911,8 @@ struct Detector::Impl {
             img = gray;
         } else {
             if (pl.blur.empty() || pl.blur.width != w || pl.blur.height != h || pl.blur.stride < w)
-                throw InvalidArgument("Detector: no gray frame and no blurred plane to decode from");
+                throw InvalidArgument(
+                    "Detector: no gray frame and no blurred plane to decode from");
             img = pl.blur;
         }
         in = pl;
@@ -848,7 +948,8 @@ struct Detector::Impl {
         reconcile(nq);
         stats.stage_ms[kReconcile] = ms_since(t0);
 
-        if (p.debug) draw_debug(ne, ns, nq);
+        if (p.debug)
+            draw_debug(ne, ns, nq);
 
         stats.edges = static_cast<int>(ne);
         stats.clusters = nclusters;
@@ -881,17 +982,28 @@ const std::vector<Detection>& Detector::detect(const GrayView& gray, const Plane
     return impl_->dets;
 }
 
-const DetectorParams& Detector::params() const { return impl_->p; }
-const std::vector<TagFamily>& Detector::families() const { return impl_->fams; }
-const DetectorStats& Detector::stats() const { return impl_->stats; }
+const DetectorParams& Detector::params() const {
+    return impl_->p;
+}
+const std::vector<TagFamily>& Detector::families() const {
+    return impl_->fams;
+}
+const DetectorStats& Detector::stats() const {
+    return impl_->stats;
+}
 
 GrayView Detector::debug_image(const std::string& stage) const {
     const Impl& d = *impl_;
-    if (!d.p.debug || d.W == 0) return {};
-    if (stage == "edges") return d.dbg_edges.view();
-    if (stage == "clusters") return d.dbg_clusters.view();
-    if (stage == "segments") return d.dbg_segments.view();
-    if (stage == "quads") return d.dbg_quads.view();
+    if (!d.p.debug || d.W == 0)
+        return {};
+    if (stage == "edges")
+        return d.dbg_edges.view();
+    if (stage == "clusters")
+        return d.dbg_clusters.view();
+    if (stage == "segments")
+        return d.dbg_segments.view();
+    if (stage == "quads")
+        return d.dbg_quads.view();
     return {};
 }
 

@@ -41,7 +41,8 @@ const Entry kFamilies[] = {
 const std::vector<std::string>& family_names() {
     static const std::vector<std::string> names = [] {
         std::vector<std::string> v;
-        for (const Entry& e : kFamilies) v.emplace_back(e.name);
+        for (const Entry& e : kFamilies)
+            v.emplace_back(e.name);
         return v;
     }();
     return names;
@@ -49,9 +50,11 @@ const std::vector<std::string>& family_names() {
 
 TagFamily load_family(const std::string& name) {
     for (const Entry& e : kFamilies) {
-        if (name != e.name) continue;
+        if (name != e.name)
+            continue;
         apriltag_family_t* f = e.create();
-        if (f == nullptr) throw Error("libapriltag: " + name + "_create failed");
+        if (f == nullptr)
+            throw Error("libapriltag: " + name + "_create failed");
         TagFamily t;
         t.name = name;
         t.nbits = static_cast<int>(f->nbits);
@@ -71,7 +74,8 @@ TagFamily load_family(const std::string& name) {
         return t;
     }
     std::string known;
-    for (const Entry& e : kFamilies) known += std::string(known.empty() ? "" : ", ") + e.name;
+    for (const Entry& e : kFamilies)
+        known += std::string(known.empty() ? "" : ", ") + e.name;
     throw InvalidArgument("unknown tag family '" + name + "' (known: " + known + ")");
 }
 

@@ -17,25 +17,32 @@ bool homography4(const Vec2 src[4], const Vec2 dst[4], double H[9]) {
     for (int c = 0; c < 8; c++) {
         int piv = c;
         for (int r = c + 1; r < 8; r++)
-            if (std::fabs(A[r][c]) > std::fabs(A[piv][c])) piv = r;
-        if (!(std::fabs(A[piv][c]) > 1e-12)) return false;
+            if (std::fabs(A[r][c]) > std::fabs(A[piv][c]))
+                piv = r;
+        if (!(std::fabs(A[piv][c]) > 1e-12))
+            return false;
         if (piv != c)
-            for (int j = 0; j < 9; j++) std::swap(A[c][j], A[piv][j]);
+            for (int j = 0; j < 9; j++)
+                std::swap(A[c][j], A[piv][j]);
         for (int r = c + 1; r < 8; r++) {
             const double f = A[r][c] / A[c][c];
-            for (int j = c; j < 9; j++) A[r][j] -= f * A[c][j];
+            for (int j = c; j < 9; j++)
+                A[r][j] -= f * A[c][j];
         }
     }
     double h[8];
     for (int c = 7; c >= 0; c--) {
         double s = A[c][8];
-        for (int j = c + 1; j < 8; j++) s -= A[c][j] * h[j];
+        for (int j = c + 1; j < 8; j++)
+            s -= A[c][j] * h[j];
         h[c] = s / A[c][c];
     }
-    for (int k = 0; k < 8; k++) H[k] = h[k];
+    for (int k = 0; k < 8; k++)
+        H[k] = h[k];
     H[8] = 1;
     for (int k = 0; k < 9; k++)
-        if (!std::isfinite(H[k])) return false;
+        if (!std::isfinite(H[k]))
+            return false;
     return true;
 }
 
@@ -46,10 +53,11 @@ constexpr int kMaxProfile = 33;
 
 // Fits a line to the edge across the side a -> b. outward = unit normal
 // pointing out of the quad; sign = +1 if the image gets lighter outward.
-bool refine_side(const GrayView& im, const Vec2& a, const Vec2& b, double sign, double range, Vec2& l0,
-                 Vec2& l1) {
+bool refine_side(const GrayView& im, const Vec2& a, const Vec2& b, double sign, double range,
+                 Vec2& l0, Vec2& l1) {
     const double L = dist(a, b);
-    if (!(L > 2)) return false;
+    if (!(L > 2))
+        return false;
     const double ux = (b.x - a.x) / L, uy = (b.y - a.y) / L;
     const double nx = -uy, ny = ux;  // outward for a counter-clockwise quad
     // keep away from the corners, where the neighbouring sides' edges bend
@@ -74,7 +82,8 @@ bool refine_side(const GrayView& im, const Vec2& a, const Vec2& b, double sign, 
                 break;
             }
         }
-        if (!ok) continue;
+        if (!ok)
+            continue;
         // derivative across the edge, positive in the expected polarity
         int kmax = -1;
         double dmax = 0;
@@ -85,11 +94,14 @@ bool refine_side(const GrayView& im, const Vec2& a, const Vec2& b, double sign, 
                 kmax = k;
             }
         }
-        if (kmax < 0 || dmax < 1.0) continue;
+        if (kmax < 0 || dmax < 1.0)
+            continue;
         const double floor_v = 0.1 * dmax;
         int lo = kmax, hi = kmax;
-        while (lo > 0 && sign * (prof[lo] - prof[lo - 1]) > floor_v) lo--;
-        while (hi + 2 < nprof && sign * (prof[hi + 2] - prof[hi + 1]) > floor_v) hi++;
+        while (lo > 0 && sign * (prof[lo] - prof[lo - 1]) > floor_v)
+            lo--;
+        while (hi + 2 < nprof && sign * (prof[hi + 2] - prof[hi + 1]) > floor_v)
+            hi++;
         double m0 = 0, m1 = 0;
         for (int k = lo; k <= hi; k++) {
             const double d = sign * (prof[k + 1] - prof[k]);
@@ -119,7 +131,8 @@ bool refine_side(const GrayView& im, const Vec2& a, const Vec2& b, double sign, 
         double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
         int n = 0;
         for (int i = 0; i < used; i++) {
-            if (round == 1 && std::fabs((pxs[i] - mx) * -dy + (pys[i] - my) * dx) > thr) continue;
+            if (round == 1 && std::fabs((pxs[i] - mx) * -dy + (pys[i] - my) * dx) > thr)
+                continue;
             const double w = pws[i], px = pxs[i], py = pys[i];
             sw += w;
             sx += w * px;
@@ -129,7 +142,8 @@ bool refine_side(const GrayView& im, const Vec2& a, const Vec2& b, double sign, 
             syy += w * py * py;
             n++;
         }
-        if (n < 2 || !(sw > 0)) return false;
+        if (n < 2 || !(sw > 0))
+            return false;
         mx = sx / sw;
         my = sy / sw;
         const double cxx = sxx / sw - mx * mx, cxy = sxy / sw - mx * my, cyy = syy / sw - my * my;
@@ -151,22 +165,27 @@ bool refine_side(const GrayView& im, const Vec2& a, const Vec2& b, double sign, 
 void refine_quad(const GrayView& im, Vec2 c[4], bool light_inside) {
     const double sign = light_inside ? -1.0 : 1.0;
     double minside = 1e30;
-    for (int k = 0; k < 4; k++) minside = std::min(minside, dist(c[k], c[(k + 1) & 3]));
+    for (int k = 0; k < 4; k++)
+        minside = std::min(minside, dist(c[k], c[(k + 1) & 3]));
     for (int pass = 0; pass < 3; pass++) {
         const double range = pass == 0 ? 2.0 : 1.25;
         Vec2 l0[4], l1[4];
         bool ok[4];
-        for (int k = 0; k < 4; k++) ok[k] = refine_side(im, c[k], c[(k + 1) & 3], sign, range, l0[k], l1[k]);
+        for (int k = 0; k < 4; k++)
+            ok[k] = refine_side(im, c[k], c[(k + 1) & 3], sign, range, l0[k], l1[k]);
         Vec2 nc[4];
         for (int k = 0; k < 4; k++) {
             const int prev = (k + 3) & 3;
             Vec2 a0 = ok[prev] ? l0[prev] : c[prev], a1 = ok[prev] ? l1[prev] : c[k];
             Vec2 b0 = ok[k] ? l0[k] : c[k], b1 = ok[k] ? l1[k] : c[(k + 1) & 3];
-            if (!intersect(a0, a1, b0, b1, nc[k])) return;
+            if (!intersect(a0, a1, b0, b1, nc[k]))
+                return;
             // a refinement that moves a corner far is a wrong edge, not a better one
-            if (dist(nc[k], c[k]) > std::max(1.0, 0.25 * minside)) return;
+            if (dist(nc[k], c[k]) > std::max(1.0, 0.25 * minside))
+                return;
         }
-        for (int k = 0; k < 4; k++) c[k] = nc[k];
+        for (int k = 0; k < 4; k++)
+            c[k] = nc[k];
     }
 }
 
@@ -176,9 +195,11 @@ void draw_line(const Plane8& im, const Vec2& a, const Vec2& b, uint8_t v) {
     for (int i = 0; i <= n; i++) {
         const double t = static_cast<double>(i) / n;
         const double x = a.x + (b.x - a.x) * t, y = a.y + (b.y - a.y) * t;
-        if (!(x >= 0 && y >= 0)) continue;
+        if (!(x >= 0 && y >= 0))
+            continue;
         const int ix = static_cast<int>(x), iy = static_cast<int>(y);
-        if (ix < im.width && iy < im.height) im.at(ix, iy) = v;
+        if (ix < im.width && iy < im.height)
+            im.at(ix, iy) = v;
     }
 }
 

@@ -15,7 +15,9 @@ struct Vec2 {
     double x, y;  // trivial, so frame-size buffers of points need no zero fill
 };
 
-inline double dist(const Vec2& a, const Vec2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+inline double dist(const Vec2& a, const Vec2& b) {
+    return std::hypot(a.x - b.x, a.y - b.y);
+}
 
 // Intersection of the infinite lines a0-a1 and b0-b1; false when parallel.
 inline bool intersect(const Vec2& a0, const Vec2& a1, const Vec2& b0, const Vec2& b1, Vec2& out) {
@@ -23,7 +25,8 @@ inline bool intersect(const Vec2& a0, const Vec2& a1, const Vec2& b0, const Vec2
     const double vx = b1.x - b0.x, vy = b1.y - b0.y;
     const double den = ux * vy - uy * vx;
     const double lu = std::hypot(ux, uy), lv = std::hypot(vx, vy);
-    if (!(std::fabs(den) > 1e-9 * lu * lv) || lu == 0 || lv == 0) return false;
+    if (!(std::fabs(den) > 1e-9 * lu * lv) || lu == 0 || lv == 0)
+        return false;
     const double t = ((b0.x - a0.x) * vy - (b0.y - a0.y) * vx) / den;
     out = {a0.x + t * ux, a0.y + t * uy};
     return std::isfinite(out.x) && std::isfinite(out.y);
@@ -42,13 +45,16 @@ inline Vec2 project(const double H[9], double x, double y) {
 // value_for_pixel).
 inline double sample_bilinear(const GrayView& im, double px, double py) {
     const double fx = px - 0.5, fy = py - 0.5;
-    if (!(fx >= 0) || !(fy >= 0)) return -1;
+    if (!(fx >= 0) || !(fy >= 0))
+        return -1;
     const int x1 = static_cast<int>(fx), y1 = static_cast<int>(fy);
-    if (x1 + 1 >= im.width || y1 + 1 >= im.height) return -1;
+    if (x1 + 1 >= im.width || y1 + 1 >= im.height)
+        return -1;
     const double ax = fx - x1, ay = fy - y1;
     const uint8_t* r0 = im.row(y1);
     const uint8_t* r1 = im.row(y1 + 1);
-    return (r0[x1] * (1 - ax) + r0[x1 + 1] * ax) * (1 - ay) + (r1[x1] * (1 - ax) + r1[x1 + 1] * ax) * ay;
+    return (r0[x1] * (1 - ax) + r0[x1 + 1] * ax) * (1 - ay) +
+           (r1[x1] * (1 - ax) + r1[x1 + 1] * ax) * ay;
 }
 
 // Moves each side of the quad c[4] (counter-clockwise on the image) onto the

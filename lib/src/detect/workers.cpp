@@ -4,7 +4,8 @@ namespace zt {
 namespace detail {
 
 WorkerPool::WorkerPool(int threads) {
-    for (int i = 1; i < threads; i++) workers_.emplace_back([this, i] { loop(i); });
+    for (int i = 1; i < threads; i++)
+        workers_.emplace_back([this, i] { loop(i); });
 }
 
 WorkerPool::~WorkerPool() {
@@ -13,13 +14,15 @@ WorkerPool::~WorkerPool() {
         quit_ = true;
     }
     start_cv_.notify_all();
-    for (std::thread& t : workers_) t.join();
+    for (std::thread& t : workers_)
+        t.join();
 }
 
 void WorkerPool::take(int worker) {
     for (;;) {
         const int t = next_.fetch_add(1, std::memory_order_relaxed);
-        if (t >= tasks_) return;
+        if (t >= tasks_)
+            return;
         fn_(ctx_, t, worker);
     }
 }
@@ -30,20 +33,23 @@ void WorkerPool::loop(int worker) {
         {
             std::unique_lock<std::mutex> lock(mu_);
             start_cv_.wait(lock, [&] { return quit_ || generation_ != seen; });
-            if (quit_) return;
+            if (quit_)
+                return;
             seen = generation_;
         }
         take(worker);
         {
             std::lock_guard<std::mutex> lock(mu_);
-            if (--busy_ == 0) done_cv_.notify_one();
+            if (--busy_ == 0)
+                done_cv_.notify_one();
         }
     }
 }
 
 void WorkerPool::run(int tasks, TaskFn fn, void* ctx) {
     if (workers_.empty() || tasks <= 1) {
-        for (int t = 0; t < tasks; t++) fn(ctx, t, 0);
+        for (int t = 0; t < tasks; t++)
+            fn(ctx, t, 0);
         return;
     }
     {

@@ -14,7 +14,7 @@ namespace zt {
 namespace detail {
 
 class WorkerPool {
-public:
+  public:
     using TaskFn = void (*)(void* ctx, int task, int worker);
 
     explicit WorkerPool(int threads);
@@ -30,7 +30,7 @@ public:
     // have finished. Not reentrant.
     void run(int tasks, TaskFn fn, void* ctx);
 
-private:
+  private:
     void loop(int worker);
     void take(int worker);
 
