@@ -33,7 +33,8 @@ std::string run(const std::string& cmd, int* status = nullptr) {
 }
 
 // The numbers of the first JSON array after `key` from position `from`.
-std::vector<double> array_after(const std::string& s, const std::string& key, std::size_t from = 0) {
+std::vector<double> array_after(const std::string& s, const std::string& key,
+                                std::size_t from = 0) {
     std::vector<double> v;
     const std::size_t k = s.find(key, from);
     if (k == std::string::npos)
@@ -50,13 +51,14 @@ const std::string kDir = ::testing::TempDir();
 const std::string kCamera = "520,515,318.5,241.25,-0.12,0.02,0.0005,-0.0003";
 
 class PoseCli : public ::testing::Test {
-protected:
+  protected:
     static void SetUpTestSuite() {
         int st = 0;
-        const std::string out = run(std::string(ZT_RENDER_BIN) + " -o " + kDir + "cli_pose.png --camera " +
-                                        kCamera + " --tag tag36h11,3,0.08,0.03,-0.02,0.55,15,-25,40" +
-                                        " --tag tag36h11,4,0.08,-0.07,0.04,0.6,15,-25,40",
-                                    &st);
+        const std::string out =
+            run(std::string(ZT_RENDER_BIN) + " -o " + kDir + "cli_pose.png --camera " + kCamera +
+                    " --tag tag36h11,3,0.08,0.03,-0.02,0.55,15,-25,40" +
+                    " --tag tag36h11,4,0.08,-0.07,0.04,0.6,15,-25,40",
+                &st);
         ASSERT_EQ(st, 0) << out;
         std::ifstream f(kDir + "cli_pose.json");
         std::stringstream ss;
@@ -92,7 +94,8 @@ TEST_F(PoseCli, CalibFileAndBundle) {
     {
         cv::FileStorage fs(calib, cv::FileStorage::WRITE);
         fs << "camera_matrix" << (cv::Mat_<double>(3, 3) << 520, 0, 318.5, 0, 515, 241.25, 0, 0, 1);
-        fs << "distortion_coefficients" << (cv::Mat_<double>(1, 5) << -0.12, 0.02, 0.0005, -0.0003, 0);
+        fs << "distortion_coefficients"
+           << (cv::Mat_<double>(1, 5) << -0.12, 0.02, 0.0005, -0.0003, 0);
     }
     // Both tags lie in one plane of one body (same rotation), so a bundle of
     // them, in tag 3's frame, has tag 3's pose. Tag 4's centre in tag 3's frame:
@@ -115,7 +118,8 @@ TEST_F(PoseCli, CalibFileAndBundle) {
     ASSERT_NE(b, std::string::npos) << out;
     EXPECT_NE(out.find("\"tags_used\": 2", b), std::string::npos) << out;
     const auto t = array_after(out, "\"t\":", b);
-    const auto tg = array_after(truth_, "\"t\":", truth_.find("\"pose\"", truth_.find("\"id\": 3")));
+    const auto tg =
+        array_after(truth_, "\"t\":", truth_.find("\"pose\"", truth_.find("\"id\": 3")));
     ASSERT_EQ(t.size(), 3u);
     EXPECT_LT(std::hypot(t[0] - tg[0], t[1] - tg[1], t[2] - tg[2]), 2e-3) << out;
 }

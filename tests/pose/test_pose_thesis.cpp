@@ -24,10 +24,11 @@ TEST(PoseThesis, AllCasesWithinOneMillimetreAndHalfADegree) {
     zt::Detector det({"tag36h11"});
     double sum_zt_t = 0, sum_at_t = 0, sum_zt_r = 0, sum_at_r = 0, max_zt_t = 0, max_zt_a = 0;
     int detected = 0, at_detected = 0;
-    std::printf("| case | truth x y z (m) | truth p r y (deg) | thesis x y z | thesis p r y | thesis "
-                "err t (mm) / angle (deg) | zynqtag x y z | zynqtag p r y | zynqtag err t (mm) / "
-                "angle (deg) | apriltag 3 err t (mm) / angle (deg) |\n"
-                "|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "| case | truth x y z (m) | truth p r y (deg) | thesis x y z | thesis p r y | thesis "
+        "err t (mm) / angle (deg) | zynqtag x y z | zynqtag p r y | zynqtag err t (mm) / "
+        "angle (deg) | apriltag 3 err t (mm) / angle (deg) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n");
     for (const auto& c : cases) {
         const auto f = zt::eval::render_thesis_case(c);
         const auto m = zt::eval::evaluate(f, det);
@@ -35,14 +36,15 @@ TEST(PoseThesis, AllCasesWithinOneMillimetreAndHalfADegree) {
         const double th_t = std::sqrt(std::pow(c.thesis[0] - g.thesis_xyz[0], 2) +
                                       std::pow(c.thesis[1] - g.thesis_xyz[1], 2) +
                                       std::pow(c.thesis[2] - g.thesis_xyz[2], 2));
-        const double th_a = std::max({std::abs(c.thesis[3] - g.pitch_deg),
-                                      std::abs(c.thesis[4] - g.roll_deg),
-                                      std::abs(c.thesis[5] - g.yaw_deg)});
-        std::printf("| %s | %.4f %.4f %.4f | %.1f %.1f %.1f | %.4f %.4f %.4f | %.3f %.3f %.3f | "
-                    "%.1f / %.2f |",
-                    c.table.c_str(), g.thesis_xyz[0], g.thesis_xyz[1], g.thesis_xyz[2],
-                    g.pitch_deg + 0.0, g.roll_deg + 0.0, g.yaw_deg + 0.0, c.thesis[0], c.thesis[1],
-                    c.thesis[2], c.thesis[3], c.thesis[4], c.thesis[5], th_t * 1e3, th_a);
+        const double th_a =
+            std::max({std::abs(c.thesis[3] - g.pitch_deg), std::abs(c.thesis[4] - g.roll_deg),
+                      std::abs(c.thesis[5] - g.yaw_deg)});
+        std::printf(
+            "| %s | %.4f %.4f %.4f | %.1f %.1f %.1f | %.4f %.4f %.4f | %.3f %.3f %.3f | "
+            "%.1f / %.2f |",
+            c.table.c_str(), g.thesis_xyz[0], g.thesis_xyz[1], g.thesis_xyz[2], g.pitch_deg + 0.0,
+            g.roll_deg + 0.0, g.yaw_deg + 0.0, c.thesis[0], c.thesis[1], c.thesis[2], c.thesis[3],
+            c.thesis[4], c.thesis[5], th_t * 1e3, th_a);
         if (m.zt.ok)
             std::printf(" %.4f %.4f %.4f | %.3f %.3f %.3f | %.3f / %.3f |", m.zt.cam.thesis_xyz[0],
                         m.zt.cam.thesis_xyz[1], m.zt.cam.thesis_xyz[2], m.zt.cam.pitch_deg,
@@ -73,14 +75,16 @@ TEST(PoseThesis, AllCasesWithinOneMillimetreAndHalfADegree) {
             sum_at_r += m.at.rot_err_deg;
         }
     }
-    std::printf("zynqtag: %d/33 detected, mean translation error %.3f mm (max %.3f), mean rotation "
-                "error %.3f deg (max angle error %.3f)\n",
-                detected, sum_zt_t / std::max(1, detected) * 1e3, max_zt_t * 1e3,
-                sum_zt_r / std::max(1, detected), max_zt_a);
-    std::printf("apriltag 3: %d/33 detected, mean translation error %.3f mm, mean rotation error "
-                "%.3f deg\n",
-                at_detected, sum_at_t / std::max(1, at_detected) * 1e3,
-                sum_at_r / std::max(1, at_detected));
+    std::printf(
+        "zynqtag: %d/33 detected, mean translation error %.3f mm (max %.3f), mean rotation "
+        "error %.3f deg (max angle error %.3f)\n",
+        detected, sum_zt_t / std::max(1, detected) * 1e3, max_zt_t * 1e3,
+        sum_zt_r / std::max(1, detected), max_zt_a);
+    std::printf(
+        "apriltag 3: %d/33 detected, mean translation error %.3f mm, mean rotation error "
+        "%.3f deg\n",
+        at_detected, sum_at_t / std::max(1, at_detected) * 1e3,
+        sum_at_r / std::max(1, at_detected));
     EXPECT_EQ(detected, 33);
     if (at_detected > 0 && detected > 0) {
         EXPECT_LE(sum_zt_t / detected, sum_at_t / at_detected);

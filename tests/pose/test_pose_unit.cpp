@@ -54,12 +54,13 @@ double rot_diff_deg(const zt::Mat3& A, const zt::Mat3& B) {
 }
 
 double t_diff(const zt::Vec3& a, const zt::Vec3& b) {
-    return std::sqrt(std::pow(a[0] - b[0], 2) + std::pow(a[1] - b[1], 2) + std::pow(a[2] - b[2], 2));
+    return std::sqrt(std::pow(a[0] - b[0], 2) + std::pow(a[1] - b[1], 2) +
+                     std::pow(a[2] - b[2], 2));
 }
 
 zt::CameraModel test_camera(bool distorted) {
-    zt::CameraModel c = zt::CameraModel::parse(distorted ? "610,605,322.5,238.7,-0.27,0.08,0.0012,-0.0009,-0.01"
-                                                         : "610,605,322.5,238.7");
+    zt::CameraModel c = zt::CameraModel::parse(
+        distorted ? "610,605,322.5,238.7,-0.27,0.08,0.0012,-0.0009,-0.01" : "610,605,322.5,238.7");
     c.width = 640;
     c.height = 480;
     return c;
@@ -130,8 +131,8 @@ TEST(Pose, ReprojectionErrorNoWorseThanOpenCVIppeSquare) {
     std::normal_distribution<double> nd(0, 0.5);
     const auto cam = test_camera(true);
     const cv::Mat K = (cv::Mat_<double>(3, 3) << cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1);
-    const cv::Mat D = (cv::Mat_<double>(1, 5) << cam.dist.k1, cam.dist.k2, cam.dist.p1, cam.dist.p2,
-                       cam.dist.k3);
+    const cv::Mat D =
+        (cv::Mat_<double>(1, 5) << cam.dist.k1, cam.dist.k2, cam.dist.p1, cam.dist.p2, cam.dist.k3);
     int n = 0;
     for (int i = 0; i < 300 && n < 60; ++i) {
         const auto P = random_pose(rng);
@@ -160,8 +161,10 @@ TEST(Pose, ReprojectionErrorNoWorseThanOpenCVIppeSquare) {
         cv::projectPoints(obj, rvec, tvec, K, D, re);
         double e = 0;
         for (int k = 0; k < 4; ++k)
-            e += std::pow(re[static_cast<std::size_t>(k)].x - img[static_cast<std::size_t>(k)].x, 2) +
-                 std::pow(re[static_cast<std::size_t>(k)].y - img[static_cast<std::size_t>(k)].y, 2);
+            e +=
+                std::pow(re[static_cast<std::size_t>(k)].x - img[static_cast<std::size_t>(k)].x,
+                         2) +
+                std::pow(re[static_cast<std::size_t>(k)].y - img[static_cast<std::size_t>(k)].y, 2);
         EXPECT_LE(r.best.error, std::sqrt(e / 4) + 1e-9);
     }
     EXPECT_EQ(n, 60);
@@ -188,7 +191,8 @@ TEST(Pose, CovarianceMatchesMonteCarlo) {
         }
         const auto r = zt::estimate_tag_pose(c, 0.1, cam, opt);
         for (int k = 0; k < 3; ++k)
-            s[k] += std::pow(r.best.pose.t[static_cast<std::size_t>(k)] - P.t[static_cast<std::size_t>(k)], 2);
+            s[k] += std::pow(
+                r.best.pose.t[static_cast<std::size_t>(k)] - P.t[static_cast<std::size_t>(k)], 2);
     }
     for (int k = 0; k < 3; ++k) {
         const double mc = std::sqrt(s[k] / N);
@@ -271,12 +275,13 @@ TEST(Calibration, ReadsWhatCvFileStorageWrites) {
 }
 
 TEST(Calibration, ReadsRosStyleYaml) {
-    const std::string p = write_temp("ros.yaml",
-                                     "image_width: 752\nimage_height: 480\ncamera_name: cam0\n"
-                                     "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [458.654, 0, 367.215, 0, "
-                                     "457.296, 248.375,\n    0, 0, 1]\n"
-                                     "distortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n"
-                                     "  cols: 5\n  data: [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05, 0.0]\n");
+    const std::string p = write_temp(
+        "ros.yaml",
+        "image_width: 752\nimage_height: 480\ncamera_name: cam0\n"
+        "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [458.654, 0, 367.215, 0, "
+        "457.296, 248.375,\n    0, 0, 1]\n"
+        "distortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n"
+        "  cols: 5\n  data: [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05, 0.0]\n");
     const auto c = zt::read_opencv_calibration(p);
     EXPECT_DOUBLE_EQ(c.fx, 458.654);
     EXPECT_DOUBLE_EQ(c.cy, 248.375);
@@ -289,15 +294,23 @@ TEST(Calibration, NonsenseIsAClearError) {
     const char* bad[] = {
         "hello world\n",
         "%YAML:1.0\n---\nimage_width: 640\n",
-        "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n   rows: 2\n   cols: 3\n   dt: d\n   data: [1,2,3,4,5,6]\n",
-        "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ -5, 0, 3, 0, 5, 2, 0, 0, 1 ]\n",
-        "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 5, 0, 3, 0, 5, 2, 0, 0, 1 ]\n"
-        "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 8\n   dt: d\n   data: [0.1,0,0,0,0,0.5,0,0]\n",
-        "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 5, 0, 3, 0, 5, 2, 0, 0, 1 \n",
-        "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 5, 0, 3, 0, five, 2, 0, 0, 1 ]\n",
-        "<?xml version=\"1.0\"?>\n<opencv_storage>\n<camera_matrix type_id=\"opencv-matrix\"><rows>3</rows>"
+        "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n   rows: 2\n   cols: 3\n   dt: d\n   data: "
+        "[1,2,3,4,5,6]\n",
+        "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ "
+        "-5, 0, 3, 0, 5, 2, 0, 0, 1 ]\n",
+        "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ "
+        "5, 0, 3, 0, 5, 2, 0, 0, 1 ]\n"
+        "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 8\n   dt: d\n   data: "
+        "[0.1,0,0,0,0,0.5,0,0]\n",
+        "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ "
+        "5, 0, 3, 0, 5, 2, 0, 0, 1 \n",
+        "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ "
+        "5, 0, 3, 0, five, 2, 0, 0, 1 ]\n",
+        "<?xml version=\"1.0\"?>\n<opencv_storage>\n<camera_matrix "
+        "type_id=\"opencv-matrix\"><rows>3</rows>"
         "<cols>3</cols><dt>d</dt><data>1 0 0 0 1 0 0 0</data></camera_matrix></opencv_storage>\n",
-        "<?xml version=\"1.0\"?>\n<opencv_storage>\n<camera_matrix type_id=\"opencv-matrix\"><rows>3</rows>\n",
+        "<?xml version=\"1.0\"?>\n<opencv_storage>\n<camera_matrix "
+        "type_id=\"opencv-matrix\"><rows>3</rows>\n",
     };
     int i = 0;
     for (const char* text : bad) {
@@ -332,12 +345,14 @@ TEST(Bundle, PlanarAndNonPlanarBundlesRecoverThePose) {
                 for (int c = 0; c < 3; ++c) {
                     double v = 0;
                     for (int k = 0; k < 3; ++k)
-                        v += P.R[static_cast<std::size_t>(3 * r + k)] * t.pose.R[static_cast<std::size_t>(3 * k + c)];
+                        v += P.R[static_cast<std::size_t>(3 * r + k)] *
+                             t.pose.R[static_cast<std::size_t>(3 * k + c)];
                     T.R[static_cast<std::size_t>(3 * r + c)] = v;
                 }
                 double v = P.t[static_cast<std::size_t>(r)];
                 for (int k = 0; k < 3; ++k)
-                    v += P.R[static_cast<std::size_t>(3 * r + k)] * t.pose.t[static_cast<std::size_t>(k)];
+                    v += P.R[static_cast<std::size_t>(3 * r + k)] *
+                         t.pose.t[static_cast<std::size_t>(k)];
                 T.t[static_cast<std::size_t>(r)] = v;
             }
             zt::BundleObservation o;
@@ -366,7 +381,8 @@ TEST(Bundle, PlanarAndNonPlanarBundlesRecoverThePose) {
 // ---- Thesis frames -------------------------------------------------------------
 
 TEST(ThesisFrames, UnityAnglesComeBackWithTheThesisSigns) {
-    for (const auto& a : std::vector<std::array<double, 3>>{{10, -30, 8}, {-12, 0, -15}, {15, 35, 0}, {0, 55, 16}}) {
+    for (const auto& a : std::vector<std::array<double, 3>>{
+             {10, -30, 8}, {-12, 0, -15}, {15, 35, 0}, {0, 55, 16}}) {
         const zt::RigidPose P = zt::tag_pose_from_unity(0, 0, -50, a[0], a[2], a[1], 0.0114);
         const zt::CameraInTag c = zt::camera_in_tag(P);
         EXPECT_NEAR(c.pitch_deg, a[0], 1e-9);

@@ -21,7 +21,9 @@ zt::render::Scene flat(int w = 200, int h = 150) {
     return s;
 }
 
-int px(const zt::render::Rendered& r, int x, int y) { return r.image.view().at(x, y); }
+int px(const zt::render::Rendered& r, int x, int y) {
+    return r.image.view().at(x, y);
+}
 
 TEST(RenderEffects, NoiseHasTheAskedSigma) {
     auto s = flat();
@@ -123,8 +125,8 @@ TEST(RenderEffects, ClutterUnderTagsOccludersOver) {
     s.tags = {t};
     s.clutter.push_back({{{0, 0}, {320, 0}, {320, 240}, {0, 240}}, 33});
     const auto r = zt::render::render(s);
-    EXPECT_EQ(px(r, 5, 5), 33);             // clutter shows where no tag is
-    EXPECT_NE(px(r, 160, 120), 33);         // the tag lies over it
+    EXPECT_EQ(px(r, 5, 5), 33);      // clutter shows where no tag is
+    EXPECT_NE(px(r, 160, 120), 33);  // the tag lies over it
     EXPECT_FALSE(r.truth[0].occluded);
     s.occluders.push_back({{{150, 110}, {170, 110}, {170, 130}, {150, 130}}, 77});
     const auto o = zt::render::render(s);

@@ -45,7 +45,8 @@ TEST(RenderExact, FrontoParallelMatchesAnalyticIntegral) {
                     const double y1 = iy((cv_ + 1 - b0) * cell - t.size / 2);
                     const double ox = std::max(0.0, std::min(x1, x + 0.5) - std::max(x0, x - 0.5));
                     const double oy = std::max(0.0, std::min(y1, y + 0.5) - std::max(y0, y - 0.5));
-                    const double g = s.black + (s.white - s.black) * im->buf[cv_ * im->stride + cu] / 255.0;
+                    const double g =
+                        s.black + (s.white - s.black) * im->buf[cv_ * im->stride + cu] / 255.0;
                     covered += ox * oy;
                     sum += ox * oy * g;
                 }
@@ -87,7 +88,8 @@ TEST(RenderExact, CornersMatchOpenCVProjectionWithDistortion) {
     s.tags.push_back(t);
     s.supersample = 2;
     const auto r = zt::render::render(s);
-    std::vector<cv::Point3d> obj = {{-0.04, 0.04, 0}, {0.04, 0.04, 0}, {0.04, -0.04, 0}, {-0.04, -0.04, 0}};
+    std::vector<cv::Point3d> obj = {
+        {-0.04, 0.04, 0}, {0.04, 0.04, 0}, {0.04, -0.04, 0}, {-0.04, -0.04, 0}};
     cv::Mat R(3, 3, CV_64F, const_cast<double*>(t.pose.R.data())), rvec;
     cv::Rodrigues(R, rvec);
     const cv::Mat tvec = (cv::Mat_<double>(3, 1) << 0.05, -0.03, 0.35);

@@ -85,9 +85,9 @@ TEST_P(RenderTruth, CornersMatchApriltag3) {
                 st.add(dx, dy);
                 g_all.add(dx, dy);
             }
-            EXPECT_LT(std::hypot(d.center[0] - r.truth[0].center[0],
-                                 d.center[1] - r.truth[0].center[1]),
-                      0.3);
+            EXPECT_LT(
+                std::hypot(d.center[0] - r.truth[0].center[0], d.center[1] - r.truth[0].center[1]),
+                0.3);
         }
         missed += found ? 0 : 1;
     }

@@ -4,11 +4,11 @@
 // (default 512 frames), plus the time of one pose solve.
 //
 //   zynqtag-bench pose [--frames N] [--seed S] [--json] [--rounds N]
-#include <opencv2/calib3d.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <opencv2/calib3d.hpp>
 #include <string>
 
 #include "bench.hpp"
@@ -31,8 +31,7 @@ int bench_pose(const zt::bench::Args& args) {
         else if (a == "--seed" && i + 1 < args.rest.size())
             seed = static_cast<uint32_t>(std::atol(args.rest[++i].c_str()));
         else
-            throw zt::InvalidArgument("pose: unknown option '" + a +
-                                      "' (--frames N, --seed S)");
+            throw zt::InvalidArgument("pose: unknown option '" + a + "' (--frames N, --seed S)");
     }
     if (frames < 4)
         throw zt::InvalidArgument("pose: --frames must be at least 4");
@@ -69,14 +68,15 @@ int bench_pose(const zt::bench::Args& args) {
     // One column set for every row: the thesis rows have no flips column
     // meaning beyond the same definition (rotation error > 5 degrees).
     auto row = [&](const std::string& name, int detected, const zt::eval::Stats& s, double max_a) {
-        rep.row(name, {{"detected", detected},
-                       {"mean_t_mm", s.mean_t()},
-                       {"p95_t_mm", s.p95_t()},
-                       {"max_t_mm", s.t_mm.empty() ? 0 : *std::max_element(s.t_mm.begin(), s.t_mm.end())},
-                       {"mean_rot_deg", s.mean_r()},
-                       {"p95_rot_deg", s.p95_r()},
-                       {"max_angle_deg", max_a},
-                       {"flip_rate", s.flip_rate()}});
+        rep.row(name,
+                {{"detected", detected},
+                 {"mean_t_mm", s.mean_t()},
+                 {"p95_t_mm", s.p95_t()},
+                 {"max_t_mm", s.t_mm.empty() ? 0 : *std::max_element(s.t_mm.begin(), s.t_mm.end())},
+                 {"mean_rot_deg", s.mean_r()},
+                 {"p95_rot_deg", s.p95_r()},
+                 {"max_angle_deg", max_a},
+                 {"flip_rate", s.flip_rate()}});
     };
     row("thesis zynqtag", th_det, th_zt, max_zt_a);
     row("thesis apriltag3", th_at_det, th_at, max_at_a);
@@ -135,10 +135,12 @@ int bench_pose(const zt::bench::Args& args) {
                   for (int i = 0; i < 100; ++i)
                       sink = sink + zt::estimate_tag_pose(c, timing_frame.tag_size, cam).best.error;
               }},
-             {"opencv solvePnP IPPE_SQUARE", [&] {
+             {"opencv solvePnP IPPE_SQUARE",
+              [&] {
                   for (int i = 0; i < 100; ++i) {
                       cv::Mat rv, tv;
-                      cv::solvePnP(obj, img, K, cv::noArray(), rv, tv, false, cv::SOLVEPNP_IPPE_SQUARE);
+                      cv::solvePnP(obj, img, K, cv::noArray(), rv, tv, false,
+                                   cv::SOLVEPNP_IPPE_SQUARE);
                       sink = sink + tv.at<double>(2);
                   }
               }}},
@@ -147,8 +149,9 @@ int bench_pose(const zt::bench::Args& args) {
         std::snprintf(b, sizeof b, "zynqtag %.1f us, OpenCV IPPE_SQUARE %.1f us per pose (median)",
                       t[0].median_ms * 10, t[1].median_ms * 10);
         rep.info("solve time", b);
-        rep.info("solve time note", "zynqtag solves both minima and refines each by LM through "
-                                    "the distortion model; IPPE_SQUARE is closed form");
+        rep.info("solve time note",
+                 "zynqtag solves both minima and refines each by LM through "
+                 "the distortion model; IPPE_SQUARE is closed form");
         rep.ratio("solve time: zynqtag / opencv", t[0].median_ms / t[1].median_ms);
     }
     rep.print(args.json);
@@ -157,4 +160,5 @@ int bench_pose(const zt::bench::Args& args) {
 
 }  // namespace
 
-ZT_BENCH_MODE("pose", "pose accuracy: thesis cases + randomized set vs apriltag 3 and OpenCV", bench_pose);
+ZT_BENCH_MODE("pose", "pose accuracy: thesis cases + randomized set vs apriltag 3 and OpenCV",
+              bench_pose);

@@ -44,7 +44,8 @@ std::string pose_json(const PoseResult& p) {
         o += "null";
     std::array<double, 6> sd;
     for (int k = 0; k < 6; ++k)
-        sd[static_cast<std::size_t>(k)] = std::sqrt(std::max(0.0, p.covariance[static_cast<std::size_t>(7 * k)]));
+        sd[static_cast<std::size_t>(k)] =
+            std::sqrt(std::max(0.0, p.covariance[static_cast<std::size_t>(7 * k)]));
     const CameraInTag c = camera_in_tag(p.best.pose);
     o += ", \"std\": " + arr(sd) + ", \"camera\": {\"R\": " + arr(c.pose.R) +
          ", \"t\": " + arr(c.pose.t) + ", \"pitch\": " + num(c.pitch_deg) +
@@ -68,7 +69,8 @@ const char* PoseCli::usage() {
            "                      one id (repeatable)\n"
            "  --camera fx,fy,cx,cy[,k1,k2,p1,p2[,k3]]  intrinsics and distortion (OpenCV's\n"
            "                      pixel convention: centre of the top-left pixel is (0,0))\n"
-           "  --calib FILE        OpenCV calibration YAML/XML (camera_matrix, distortion_coefficients)\n"
+           "  --calib FILE        OpenCV calibration YAML/XML (camera_matrix, "
+           "distortion_coefficients)\n"
            "  --bundle FILE       tag bundle layout (FAMILY ID SIZE X Y Z [RX RY RZ] per line):\n"
            "                      one pose of the bundle from all of its tags seen\n"
            "  with --draw, the pose axes are drawn (x red, y green, z blue)\n";
@@ -205,9 +207,10 @@ std::string PoseCli::frame_json(const std::vector<Detection>& dets, int width, i
     }
     int used = 0;
     try {
-        const PoseResult p = estimate_bundle_pose(bundle_, seen, camera_for(width, height), {}, &used);
-        return ", \"bundle\": {\"tags_used\": " + std::to_string(used) + ", \"pose\": " +
-               pose_json(p) + "}";
+        const PoseResult p =
+            estimate_bundle_pose(bundle_, seen, camera_for(width, height), {}, &used);
+        return ", \"bundle\": {\"tags_used\": " + std::to_string(used) +
+               ", \"pose\": " + pose_json(p) + "}";
     } catch (const InvalidArgument& e) {
         return ", \"bundle\": {\"tags_used\": " + std::to_string(used) +
                ", \"pose\": null, \"pose_failure\": \"" + esc(e.what()) + "\"}";

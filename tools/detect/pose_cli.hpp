@@ -20,7 +20,7 @@
 namespace zt::cli {
 
 class PoseCli {
-public:
+  public:
     static const char* usage();
 
     // Consumes argv[i] (and its value, advancing i) when it is a pose option.
@@ -42,10 +42,11 @@ public:
     // long) and the bundle's, on a BGR picture.
     void draw(cv::Mat& bgr, const std::vector<Detection>& dets) const;
 
-private:
+  private:
     double size_for(const Detection& d) const;  // 0 when unknown
     CameraModel camera_for(int width, int height) const;
-    bool pose_of(const Detection& d, int width, int height, PoseResult& out, std::string& why) const;
+    bool pose_of(const Detection& d, int width, int height, PoseResult& out,
+                 std::string& why) const;
 
     bool have_camera_ = false;
     std::string camera_spec_, calib_path_, bundle_path_;

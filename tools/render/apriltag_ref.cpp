@@ -84,15 +84,18 @@ std::vector<RefDetection> run(const Image<uint8_t>& img, const std::string& fami
                     dd.p[k][1] = cam->fy * y + cam->cy + kApriltagPixelOffset;
                     imc.emplace_back(dd.p[k][0], dd.p[k][1]);
                 }
-                const cv::Mat Hc = cv::getPerspectiveTransform(
-                    std::vector<cv::Point2f>(tagc.begin(), tagc.end()),
-                    std::vector<cv::Point2f>(imc.begin(), imc.end()));
+                const cv::Mat Hc =
+                    cv::getPerspectiveTransform(std::vector<cv::Point2f>(tagc.begin(), tagc.end()),
+                                                std::vector<cv::Point2f>(imc.begin(), imc.end()));
                 H = matd_new(3, 3);
                 for (int k = 0; k < 9; ++k)
                     H->data[k] = Hc.at<double>(k / 3, k % 3);
                 dd.H = H;
             }
-            apriltag_detection_info_t info{&dd, *tag_size, cam->fx, cam->fy,
+            apriltag_detection_info_t info{&dd,
+                                           *tag_size,
+                                           cam->fx,
+                                           cam->fy,
                                            cam->cx + kApriltagPixelOffset,
                                            cam->cy + kApriltagPixelOffset};
             apriltag_pose_t pose{nullptr, nullptr};

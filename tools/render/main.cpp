@@ -163,10 +163,12 @@ int main(int argc, char** argv) {
         for (const std::string& spec : tag_specs) {
             const std::size_t c1 = spec.find(',');
             if (c1 == std::string::npos)
-                throw zt::InvalidArgument("--tag '" + spec + "': expected FAMILY,ID,SIZE,TX,TY,TZ[,RX,RY,RZ]");
+                throw zt::InvalidArgument("--tag '" + spec +
+                                          "': expected FAMILY,ID,SIZE,TX,TY,TZ[,RX,RY,RZ]");
             const auto v = numbers("--tag", spec.substr(c1 + 1));
             if (v.size() != 5 && v.size() != 8)
-                throw zt::InvalidArgument("--tag '" + spec + "': expected FAMILY,ID,SIZE,TX,TY,TZ[,RX,RY,RZ]");
+                throw zt::InvalidArgument("--tag '" + spec +
+                                          "': expected FAMILY,ID,SIZE,TX,TY,TZ[,RX,RY,RZ]");
             zt::render::TagSpec t;
             t.family = spec.substr(0, c1);
             t.id = static_cast<int>(v[0]);

@@ -81,7 +81,9 @@ Frame render_random(std::mt19937& rng, const RandomOptions& opt) {
         int w, h;
         double fx, fy;
     };
-    const Intr kIntr[] = {{640, 480, 415.7, 415.7}, {640, 480, 600, 600}, {1280, 720, 900, 905},
+    const Intr kIntr[] = {{640, 480, 415.7, 415.7},
+                          {640, 480, 600, 600},
+                          {1280, 720, 900, 905},
                           {752, 480, 460, 460}};
     for (int attempt = 0; attempt < 1000; ++attempt) {
         const Intr& in = kIntr[static_cast<std::size_t>(U(rng) * 4) % 4];
@@ -144,8 +146,10 @@ Frame render_random(std::mt19937& rng, const RandomOptions& opt) {
         double side = 1e9;
         bool inside = probe.truth[0].facing;
         for (int k = 0; k < 4; ++k) {
-            side = std::min(side, std::hypot(c[k][0] - c[(k + 1) % 4][0], c[k][1] - c[(k + 1) % 4][1]));
-            inside = inside && c[k][0] > 8 && c[k][1] > 8 && c[k][0] < in.w - 8 && c[k][1] < in.h - 8;
+            side = std::min(side,
+                            std::hypot(c[k][0] - c[(k + 1) % 4][0], c[k][1] - c[(k + 1) % 4][1]));
+            inside =
+                inside && c[k][0] > 8 && c[k][1] > 8 && c[k][0] < in.w - 8 && c[k][1] < in.h - 8;
         }
         if (!inside || side < 20)
             continue;
@@ -199,8 +203,8 @@ Methods evaluate(const Frame& f, Detector& det) {
         for (int k = 0; k < 4; ++k)
             img.emplace_back(d->corners[k][0] - kApriltagPixelOffset,
                              d->corners[k][1] - kApriltagPixelOffset);
-        const cv::Mat K = (cv::Mat_<double>(3, 3) << f.cam.fx, 0, f.cam.cx, 0, f.cam.fy, f.cam.cy,
-                           0, 0, 1);
+        const cv::Mat K =
+            (cv::Mat_<double>(3, 3) << f.cam.fx, 0, f.cam.cx, 0, f.cam.fy, f.cam.cy, 0, 0, 1);
         const cv::Mat D = (cv::Mat_<double>(1, 5) << f.cam.dist.k1, f.cam.dist.k2, f.cam.dist.p1,
                            f.cam.dist.p2, f.cam.dist.k3);
         cv::Mat rvec, tvec;
@@ -243,15 +247,24 @@ double p95(std::vector<double> v) {
     if (v.empty())
         return 0;
     std::sort(v.begin(), v.end());
-    const std::size_t k = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(v.size()))) - 1;
+    const std::size_t k =
+        static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(v.size()))) - 1;
     return v[std::min(k, v.size() - 1)];
 }
 }  // namespace
 
-double Stats::mean_t() const { return mean(t_mm); }
-double Stats::p95_t() const { return p95(t_mm); }
-double Stats::mean_r() const { return mean(rot_deg); }
-double Stats::p95_r() const { return p95(rot_deg); }
+double Stats::mean_t() const {
+    return mean(t_mm);
+}
+double Stats::p95_t() const {
+    return p95(t_mm);
+}
+double Stats::mean_r() const {
+    return mean(rot_deg);
+}
+double Stats::p95_r() const {
+    return p95(rot_deg);
+}
 double Stats::flip_rate() const {
     return t_mm.empty() ? 0 : static_cast<double>(flips) / static_cast<double>(t_mm.size());
 }

@@ -22,10 +22,10 @@ constexpr double kUnityUnit = 0.0114;  // metres per Unity unit (thesis eq. 2.7)
 constexpr double kThesisTagSize = 0.1;
 
 struct ThesisCase {
-    std::string table;                   // "6.14"
-    double ux = 0, uy = 0, uz = 0;       // Unity camera position, units
-    double pitch = 0, roll = 0, yaw = 0; // Unity rotation, degrees
-    std::array<double, 6> thesis{};      // its x, y, z (m), pitch, roll, yaw (deg)
+    std::string table;                    // "6.14"
+    double ux = 0, uy = 0, uz = 0;        // Unity camera position, units
+    double pitch = 0, roll = 0, yaw = 0;  // Unity rotation, degrees
+    std::array<double, 6> thesis{};       // its x, y, z (m), pitch, roll, yaw (deg)
 };
 std::vector<ThesisCase> load_thesis_cases(const std::string& path);  // throws IoError
 
@@ -53,12 +53,12 @@ Frame render_random(std::mt19937& rng, const RandomOptions& opt);
 
 struct Estimate {
     bool ok = false;
-    RigidPose pose;          // tag in camera
-    CameraInTag cam;         // thesis frames
-    double t_err_m = 0;      // |t - t_gt|
-    double rot_err_deg = 0;  // geodesic angle between R and R_gt
+    RigidPose pose;                         // tag in camera
+    CameraInTag cam;                        // thesis frames
+    double t_err_m = 0;                     // |t - t_gt|
+    double rot_err_deg = 0;                 // geodesic angle between R and R_gt
     std::array<double, 3> angle_err_deg{};  // |d pitch|, |d roll|, |d yaw| (thesis angles)
-    double alt_ratio = 0;    // zynqtag: alt error / best error
+    double alt_ratio = 0;                   // zynqtag: alt error / best error
 };
 Estimate score(const RigidPose& est, const RigidPose& gt);
 

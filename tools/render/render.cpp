@@ -119,7 +119,7 @@ bool inside_polygon(const Polygon& p, double u, double v) {
 }
 
 class Sampler {
-public:
+  public:
     Sampler(const Scene& s, std::vector<TagGeom>& tags, const cv::Mat& bg)
         : s_(s), tags_(tags), bg_(bg) {}
 
@@ -158,7 +158,7 @@ public:
         return -1;
     }
 
-private:
+  private:
     const Scene& s_;
     std::vector<TagGeom>& tags_;
     const cv::Mat& bg_;
@@ -176,7 +176,8 @@ void mark_segment(std::vector<uint8_t>& mask, int W, int H, double u0, double v0
     for (int i = 0; i <= steps; ++i) {
         const double f = static_cast<double>(i) / steps;
         const double u = u0 + (u1 - u0) * f, v = v0 + (v1 - v0) * f;
-        const int pu = static_cast<int>(std::floor(u + 0.5)), pv = static_cast<int>(std::floor(v + 0.5));
+        const int pu = static_cast<int>(std::floor(u + 0.5)),
+                  pv = static_cast<int>(std::floor(v + 0.5));
         for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx) {
                 const int x = pu + dx, y = pv + dy;
@@ -448,8 +449,7 @@ Rendered render(const Scene& s) {
             for (int c = 0; c < 3; ++c)
                 t.camera_pose.R[3 * r + c] = g.R[3 * c + r];
         for (int r = 0; r < 3; ++r)
-            t.camera_pose.t[r] =
-                -(g.R[r] * g.t[0] + g.R[3 + r] * g.t[1] + g.R[6 + r] * g.t[2]);
+            t.camera_pose.t[r] = -(g.R[r] * g.t[0] + g.R[3 + r] * g.t[1] + g.R[6 + r] * g.t[2]);
         const double h = g.size / 2;
         const double cs[4][2] = {{-h, h}, {h, h}, {h, -h}, {-h, -h}};
         bool ok = true;

@@ -32,7 +32,7 @@ namespace zt::render {
 
 struct Pose {
     std::array<double, 9> R{1, 0, 0, 0, 1, 0, 0, 0, 1};  // row-major, tag -> camera
-    std::array<double, 3> t{0, 0, 1};                      // metres
+    std::array<double, 3> t{0, 0, 1};                    // metres
 };
 
 // R from a rotation vector (axis * angle, radians), Rodrigues' formula.
@@ -58,7 +58,7 @@ struct Scene {
     CameraModel camera;  // width/height give the image size
     std::vector<TagSpec> tags;
 
-    double background = 128;  // gray level where no tag or clutter is
+    double background = 128;       // gray level where no tag or clutter is
     std::string background_image;  // optional picture (any OpenCV format), resized to fit
     std::vector<Polygon> clutter;
     std::vector<Polygon> occluders;
@@ -67,7 +67,7 @@ struct Scene {
     int supersample = 8;            // S: S x S sub-samples per pixel
 
     // Effects, applied in this order after sampling:
-    double illum_gx = 0, illum_gy = 0;  // gain = 1 + gx*(u-W/2)/W + gy*(v-H/2)/H
+    double illum_gx = 0, illum_gy = 0;     // gain = 1 + gx*(u-W/2)/W + gy*(v-H/2)/H
     double motion_px = 0, motion_deg = 0;  // linear motion blur: length (px), direction
     double blur_sigma = 0;                 // Gaussian blur, pixels
     double noise_sigma = 0;                // additive Gaussian noise, gray levels
@@ -84,8 +84,8 @@ struct TagTruth {
     std::array<std::array<double, 2>, 4> corners;         // apriltag 3's pixel convention
     std::array<std::array<double, 2>, 4> corners_opencv;  // OpenCV's
     std::array<double, 2> center;                         // apriltag 3's convention
-    Pose pose;         // tag in camera frame
-    Pose camera_pose;  // camera in tag frame (R^T, -R^T t)
+    Pose pose;                                            // tag in camera frame
+    Pose camera_pose;                                     // camera in tag frame (R^T, -R^T t)
     bool in_image = false;  // the whole tag (all of its cells) projects inside the image
     bool occluded = false;  // an occluder overlaps the tag's projection
     bool facing = false;    // the camera sees the printed side

@@ -44,7 +44,9 @@ std::string pts(const std::array<std::array<double, 2>, 4>& p) {
     return o + "]";
 }
 
-std::string pose(const Pose& p) { return "{\"R\": " + arr(p.R) + ", \"t\": " + arr(p.t) + "}"; }
+std::string pose(const Pose& p) {
+    return "{\"R\": " + arr(p.R) + ", \"t\": " + arr(p.t) + "}";
+}
 
 }  // namespace
 
@@ -54,12 +56,12 @@ std::string truth_json(const Scene& s, const Rendered& r, const std::string& ima
     o << "{\"image\": \"" << esc(image_path) << "\", \"width\": " << c.width
       << ", \"height\": " << c.height << ",\n";
     o << " \"camera\": {\"fx\": " << num(c.fx) << ", \"fy\": " << num(c.fy)
-      << ", \"cx\": " << num(c.cx) << ", \"cy\": " << num(c.cy) << ", \"dist\": ["
-      << num(c.dist.k1) << ", " << num(c.dist.k2) << ", " << num(c.dist.p1) << ", "
-      << num(c.dist.p2) << ", " << num(c.dist.k3) << "], \"pixel_convention\": \"opencv\"},\n";
+      << ", \"cx\": " << num(c.cx) << ", \"cy\": " << num(c.cy) << ", \"dist\": [" << num(c.dist.k1)
+      << ", " << num(c.dist.k2) << ", " << num(c.dist.p1) << ", " << num(c.dist.p2) << ", "
+      << num(c.dist.k3) << "], \"pixel_convention\": \"opencv\"},\n";
     o << " \"corner_convention\": \"apriltag3\",\n";
-    o << " \"render\": {\"supersample\": " << s.supersample << ", \"noise_sigma\": "
-      << num(s.noise_sigma) << ", \"blur_sigma\": " << num(s.blur_sigma)
+    o << " \"render\": {\"supersample\": " << s.supersample
+      << ", \"noise_sigma\": " << num(s.noise_sigma) << ", \"blur_sigma\": " << num(s.blur_sigma)
       << ", \"motion\": [" << num(s.motion_px) << ", " << num(s.motion_deg)
       << "], \"illumination\": [" << num(s.illum_gx) << ", " << num(s.illum_gy)
       << "], \"occluders\": " << s.occluders.size() << ", \"clutter\": " << s.clutter.size()

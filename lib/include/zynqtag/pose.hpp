@@ -38,14 +38,14 @@ struct RigidPose {
 };
 
 struct PoseSolution {
-    RigidPose pose;      // object (tag or bundle) in the camera frame
-    double error = 0;    // RMS reprojection error over the corners, pixels
+    RigidPose pose;    // object (tag or bundle) in the camera frame
+    double error = 0;  // RMS reprojection error over the corners, pixels
     bool valid = false;
 };
 
 struct PoseOptions {
-    bool refine = true;         // LM refinement (false: IPPE alone)
-    int max_iterations = 40;    // LM iterations per minimum
+    bool refine = true;       // LM refinement (false: IPPE alone)
+    int max_iterations = 40;  // LM iterations per minimum
     // Corner noise assumed for the covariance (pixels, 1 sigma per coordinate).
     double corner_sigma_px = 0.1;
 };
@@ -101,8 +101,8 @@ std::array<Vec3, 4> tag_object_corners(double tag_size);
 // so thesis pitch = Unity pitch, roll = -Unity roll, yaw = -Unity yaw, the
 // signs the thesis's single-axis cases show (Tables 6.11 to 6.13).
 struct CameraInTag {
-    RigidPose pose;        // camera in the tag frame: t is the camera's position
-    Vec3 thesis_xyz{};     // (t_z, -t_x, -t_y), metres
+    RigidPose pose;     // camera in the tag frame: t is the camera's position
+    Vec3 thesis_xyz{};  // (t_z, -t_x, -t_y), metres
     double pitch_deg = 0, roll_deg = 0, yaw_deg = 0;
 };
 CameraInTag camera_in_tag(const RigidPose& tag_in_camera);
@@ -131,7 +131,7 @@ struct Bundle {
     std::vector<BundleTag> tags;
     const BundleTag* find(const std::string& family, int id) const;
 };
-Bundle read_bundle(const std::string& path);                          // IoError, InvalidArgument
+Bundle read_bundle(const std::string& path);                            // IoError, InvalidArgument
 Bundle parse_bundle(const std::string& text, const std::string& name);  // InvalidArgument
 
 struct BundleObservation {

@@ -49,7 +49,8 @@ int parse_int(const std::string& s, const std::string& where) {
     return static_cast<int>(v[0]);
 }
 
-// ---- XML: <name type_id="opencv-matrix"><rows>..</rows><cols>..</cols><dt>d</dt><data>..</data></name>
+// ---- XML: <name
+// type_id="opencv-matrix"><rows>..</rows><cols>..</cols><dt>d</dt><data>..</data></name>
 bool xml_element(const std::string& text, const std::string& tag, std::string& body,
                  std::size_t from = 0, std::size_t to = std::string::npos) {
     std::size_t pos = from;
@@ -145,8 +146,9 @@ bool yaml_block(const std::string& text, const std::string& key, std::string& bl
 bool yaml_field(const std::string& block, const std::string& field, std::string& value) {
     std::size_t pos = 0;
     while ((pos = block.find(field, pos)) != std::string::npos) {
-        const bool start_ok = pos == 0 || !(std::isalnum(static_cast<unsigned char>(block[pos - 1])) ||
-                                            block[pos - 1] == '_');
+        const bool start_ok =
+            pos == 0 ||
+            !(std::isalnum(static_cast<unsigned char>(block[pos - 1])) || block[pos - 1] == '_');
         std::size_t p = pos + field.size();
         while (p < block.size() && block[p] == ' ')
             ++p;
@@ -207,7 +209,8 @@ bool yaml_scalar(const std::string& text, const std::string& name, int& out,
 CameraModel parse_opencv_calibration(const std::string& text, const std::string& name) {
     const std::string head = trim(text.substr(0, 256));
     const bool xml = head.rfind("<?xml", 0) == 0 || head.rfind("<opencv_storage", 0) == 0;
-    const bool yaml = head.rfind("%YAML", 0) == 0 || text.find("camera_matrix:") != std::string::npos;
+    const bool yaml =
+        head.rfind("%YAML", 0) == 0 || text.find("camera_matrix:") != std::string::npos;
     if (!xml && !yaml)
         throw InvalidArgument(name + ": not an OpenCV FileStorage calibration (YAML or XML)");
     const std::vector<std::string> kK = {"camera_matrix", "cameraMatrix", "K"};
@@ -249,8 +252,10 @@ CameraModel parse_opencv_calibration(const std::string& text, const std::string&
         cam.dist.k3 = n >= 5 ? D.data[4] : 0;
     }
     int w = 0, h = 0;
-    const bool hw = xml ? xml_scalar(text, "image_width", w, name) : yaml_scalar(text, "image_width", w, name);
-    const bool hh = xml ? xml_scalar(text, "image_height", h, name) : yaml_scalar(text, "image_height", h, name);
+    const bool hw =
+        xml ? xml_scalar(text, "image_width", w, name) : yaml_scalar(text, "image_width", w, name);
+    const bool hh = xml ? xml_scalar(text, "image_height", h, name)
+                        : yaml_scalar(text, "image_height", h, name);
     if (hw && hh) {
         cam.width = w;
         cam.height = h;

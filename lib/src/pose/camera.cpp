@@ -92,9 +92,10 @@ CameraModel CameraModel::parse(const std::string& spec) {
         pos = end + 1;
     }
     if (v.size() != 4 && v.size() != 8 && v.size() != 9)
-        throw InvalidArgument("--camera '" + spec +
-                              "': expected fx,fy,cx,cy[,k1,k2,p1,p2[,k3]] (4, 8 or 9 numbers), got " +
-                              std::to_string(v.size()));
+        throw InvalidArgument(
+            "--camera '" + spec +
+            "': expected fx,fy,cx,cy[,k1,k2,p1,p2[,k3]] (4, 8 or 9 numbers), got " +
+            std::to_string(v.size()));
     CameraModel cam;
     cam.fx = v[0];
     cam.fy = v[1];

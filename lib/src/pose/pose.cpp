@@ -105,8 +105,7 @@ bool ippe_rotations(const Matrix3d& Hin, Matrix3d& R1, Matrix3d& R2) {
     const Matrix3d H = Hin / Hin(2, 2);
     const double p = H(0, 2), q = H(1, 2);  // image of the reference point
     Matrix2d J;                             // d(image) / d(plane) at the reference point
-    J << H(0, 0) - H(2, 0) * p, H(0, 1) - H(2, 1) * p, H(1, 0) - H(2, 0) * q,
-        H(1, 1) - H(2, 1) * q;
+    J << H(0, 0) - H(2, 0) * p, H(0, 1) - H(2, 1) * p, H(1, 0) - H(2, 0) * q, H(1, 1) - H(2, 1) * q;
     // Rv rotates the optical axis onto the reference point's ray.
     const Vector3d v = Vector3d(p, q, 1).normalized();
     Matrix3d Rv = Matrix3d::Identity();
@@ -272,7 +271,7 @@ Solution refine(const Problem& pb, Matrix3d R, Vector3d t, const PoseOptions& op
 
 // The two IPPE starts for a set of coplanar object points.
 std::vector<std::pair<Matrix3d, Vector3d>> planar_starts(const Problem& pb,
-                                                        const std::vector<int>& idx) {
+                                                         const std::vector<int>& idx) {
     std::vector<std::pair<Matrix3d, Vector3d>> out;
     // A frame on the points' plane: centroid and principal axes.
     Vector3d c = Vector3d::Zero();
@@ -509,9 +508,15 @@ double reprojection_rms(const RigidPose& pose, const std::vector<Vec3>& object,
 
 namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
-Matrix3d rot_x(double a) { return Eigen::AngleAxisd(a, Vector3d::UnitX()).toRotationMatrix(); }
-Matrix3d rot_y(double a) { return Eigen::AngleAxisd(a, Vector3d::UnitY()).toRotationMatrix(); }
-Matrix3d rot_z(double a) { return Eigen::AngleAxisd(a, Vector3d::UnitZ()).toRotationMatrix(); }
+Matrix3d rot_x(double a) {
+    return Eigen::AngleAxisd(a, Vector3d::UnitX()).toRotationMatrix();
+}
+Matrix3d rot_y(double a) {
+    return Eigen::AngleAxisd(a, Vector3d::UnitY()).toRotationMatrix();
+}
+Matrix3d rot_z(double a) {
+    return Eigen::AngleAxisd(a, Vector3d::UnitZ()).toRotationMatrix();
+}
 const Matrix3d kS = Eigen::Vector3d(1, -1, 1).asDiagonal();
 }  // namespace
 
@@ -535,7 +540,7 @@ CameraInTag camera_in_tag(const RigidPose& tag_in_camera) {
 RigidPose tag_pose_from_unity(double x, double y, double z, double pitch_deg, double yaw_deg,
                               double roll_deg, double unit_m) {
     const Matrix3d Ru = rot_y(yaw_deg * kDeg) * rot_x(pitch_deg * kDeg) * rot_z(roll_deg * kDeg);
-    const Matrix3d Rc = kS * Ru * kS;               // camera orientation in the tag frame
+    const Matrix3d Rc = kS * Ru * kS;                       // camera orientation in the tag frame
     const Vector3d cpos = kS * Vector3d(x, y, z) * unit_m;  // camera position in the tag frame
     return to_pose(Rc.transpose(), -(Rc.transpose() * cpos));
 }
