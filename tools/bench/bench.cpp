@@ -1,6 +1,8 @@
 // zynqtag-bench's dispatcher, timing and report printing.
 #include "bench.hpp"
 
+#include "../common/json.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -11,6 +13,8 @@
 namespace zt::bench {
 namespace {
 
+using zt::tools::json_escape;
+
 struct Mode {
     const char* help;
     ModeFn fn;
@@ -19,23 +23,6 @@ struct Mode {
 std::map<std::string, Mode>& modes() {
     static std::map<std::string, Mode> m;
     return m;
-}
-
-std::string json_escape(const std::string& s) {
-    std::string out;
-    for (char c : s) {
-        if (c == '"' || c == '\\') {
-            out += '\\';
-            out += c;
-        } else if (static_cast<unsigned char>(c) < 0x20) {
-            char buf[8];
-            std::snprintf(buf, sizeof buf, "\\u%04x", c);
-            out += buf;
-        } else {
-            out += c;
-        }
-    }
-    return out;
 }
 
 void usage() {
