@@ -73,6 +73,13 @@ const struct zt_variant zt_variant_model = {
 
 static struct dentry *zt_debugfs_root;
 
+/*
+ * Live objects of the module, for leak checks (debugfs "live"): devices
+ * stay allocated after an unbind until their last file handle is closed.
+ */
+static atomic_t zt_live_devs = ATOMIC_INIT(0);
+static atomic_t zt_live_ctxs = ATOMIC_INIT(0);
+
 /* ------------------------------------------------------------------ */
 /* Formats                                                             */
 /* ------------------------------------------------------------------ */
@@ -559,6 +566,7 @@ static int zt_open(struct file *file)
 	}
 	ctx->fh.m2m_ctx->q_lock = &zt->mutex;
 	v4l2_fh_add(&ctx->fh);
+	atomic_inc(&zt_live_ctxs);
 	mutex_unlock(&zt->mutex);
 	return 0;
 
@@ -583,6 +591,7 @@ static int zt_release(struct file *file)
 	mutex_unlock(&zt->mutex);
 	v4l2_ctrl_handler_free(&ctx->hdl);
 	kfree(ctx);
+	atomic_dec(&zt_live_ctxs);
 	return 0;
 }
 
@@ -665,6 +674,14 @@ static int zt_stats_show(struct seq_file *s, void *unused)
 }
 DEFINE_SHOW_ATTRIBUTE(zt_stats);
 
+static int zt_live_show(struct seq_file *s, void *unused)
+{
+	seq_printf(s, "devices %d\ncontexts %d\n", atomic_read(&zt_live_devs),
+		   atomic_read(&zt_live_ctxs));
+	return 0;
+}
+DEFINE_SHOW_ATTRIBUTE(zt_live);
+
 static void zt_debugfs_init(struct zt_dev *zt)
 {
 	zt->debugfs = debugfs_create_dir(dev_name(zt->dev), zt_debugfs_root);
@@ -686,6 +703,7 @@ static void zt_vfd_release(struct video_device *vfd)
 	v4l2_device_unregister(&zt->v4l2_dev);
 	mutex_destroy(&zt->mutex);
 	kfree(zt);
+	atomic_dec(&zt_live_devs);
 }
 
 static const struct video_device zt_vfd_template = {
@@ -829,6 +847,7 @@ static int zt_probe(struct platform_device *pdev)
 		v4l2_err(&zt->v4l2_dev, "cannot register the video device\n");
 		goto err_m2m;
 	}
+	atomic_inc(&zt_live_devs);
 	dev_info(dev, "%s registered as %s, max %ux%u, irq %d\n",
 		 zt->variant->model ? "model" : "core",
 		 video_device_node_name(&zt->vfd), zt->max_width,
@@ -931,6 +950,7 @@ static int __init zt_init(void)
 	int ret;
 
 	zt_debugfs_root = debugfs_create_dir(ZYNQTAG_DRIVER_NAME, NULL);
+	debugfs_create_file("live", 0400, zt_debugfs_root, NULL, &zt_live_fops);
 	ret = platform_driver_register(&zt_driver);
 	if (ret)
 		debugfs_remove_recursive(zt_debugfs_root);

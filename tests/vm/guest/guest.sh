@@ -107,7 +107,6 @@ else
 	compliance compliance-dmabuf 0 -d "$DEV" -s -e "$VIVID"
 fi
 
-echo "cma: $(cma_free) kB free before: v4l2-ctl pipeline"
 # --- v4l2-ctl pipeline: planes to files, compared on the host ---
 W=320 H=240
 pipeline() { # name capfmt sigma
@@ -131,7 +130,6 @@ pipeline pipe-ztmt ZTMT 80
 pipeline pipe-grey GREY 150
 pipeline pipe-ztmt-s0 ZTMT 0
 
-echo "cma: $(cma_free) kB free before: stress"
 # --- stress ---
 check stress-8ctx 600 $STRESS multi "$DEV" 8 100
 check stress-streamcycles 600 $STRESS cycles "$DEV" 200
@@ -146,13 +144,11 @@ else
 	result runtime-pm FAIL "idle: $st"
 fi
 
-echo "cma: $(cma_free) kB free before: faults the model injects"
 # faults the model injects, each followed by correct frames
 for f in never late late-watchdog spurious; do
 	check fault-$f 120 $STRESS fault "$DEV" "$DBG" $f
 done
 
-echo "cma: $(cma_free) kB free before: unbind and rebind with"
 # unbind and rebind with a file handle open and streaming
 rm -f /tmp/hold.ready
 $STRESS hold "$DEV" /tmp/hold.ready >$OUT/unbind-hold.log 2>&1 &
@@ -177,7 +173,6 @@ else
 	result unbind-rebind FAIL "hold rc=$hrc dev=$DEV: $(tail -n 3 $OUT/unbind-hold.log | tr '\n' ' ')"
 fi
 
-echo "cma: $(cma_free) kB free before: 50 rmmod/insmod cycles"
 # 50 rmmod/insmod cycles, then correct frames
 ok=0
 for i in $(seq 50); do
@@ -194,12 +189,15 @@ else
 fi
 PDEV=$(basename "$(readlink -f /sys/class/video4linux/${DEV#/dev/}/device)")
 
-# no DMA memory leaked by all of the above (every handle is closed now)
-CMA1=$(cma_free)
-if [ "$CMA1" = "$CMA0" ]; then
-	result no-leak PASS "CmaFree ${CMA0} kB before and after"
+# Nothing leaked by all of the above, every handle being closed now: the
+# driver's own objects (debugfs "live": devices are freed at the last close
+# after an unbind) and, for information, CMA (not exact: freed pages may sit
+# in per-cpu lists).
+live=$(tr '\n' ' ' </sys/kernel/debug/zynqtag/live)
+if [ "$live" = "devices 1 contexts 0 " ]; then
+	result no-leak PASS "$live; CmaFree ${CMA0} -> $(cma_free) kB"
 else
-	result no-leak FAIL "CmaFree ${CMA0} kB before, ${CMA1} kB after"
+	result no-leak FAIL "$live (want devices 1 contexts 0)"
 fi
 
 # --- hooks of other components: tests/vm/guest.d/*.sh ---
