@@ -8,8 +8,10 @@
 // proven against analytic pixel integrals in test_render_exact.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "apriltag_ref.hpp"
 #include "render.hpp"
@@ -21,7 +23,13 @@ constexpr double kPi = 3.14159265358979323846;
 struct Stats {
     double max_err = 0, sum_dx = 0, sum_dy = 0, sum_sq = 0;
     int n = 0;
+    std::vector<double> errs;
+    double median() {
+        std::sort(errs.begin(), errs.end());
+        return errs.empty() ? 0 : errs[errs.size() / 2];
+    }
     void add(double dx, double dy) {
+        errs.push_back(std::hypot(dx, dy));
         max_err = std::max(max_err, std::hypot(dx, dy));
         sum_dx += dx;
         sum_dy += dy;
@@ -93,8 +101,12 @@ TEST_P(RenderTruth, CornersMatchApriltag3) {
     }
     EXPECT_EQ(missed, 0);
     ASSERT_GT(st.n, 0);
-    std::printf("%-16s %3d corners: mean offset (%+.4f, %+.4f) px, rms %.4f px, max %.4f px\n",
-                family.c_str(), st.n, st.sum_dx / st.n, st.sum_dy / st.n, st.rms(), st.max_err);
+    std::printf(
+        "%-16s %3d corners: mean offset (%+.4f, %+.4f) px, median %.4f px, rms %.4f px, max %.4f "
+        "px\n",
+        family.c_str(), st.n, st.sum_dx / st.n, st.sum_dy / st.n, st.median(), st.rms(),
+        st.max_err);
+    EXPECT_LT(st.median(), 0.1);
     // The ground truth: no systematic offset. The scatter is apriltag 3's.
     EXPECT_LT(std::abs(st.sum_dx / st.n), 0.03);
     EXPECT_LT(std::abs(st.sum_dy / st.n), 0.03);
