@@ -220,6 +220,10 @@ for k in "$@"; do
 	nf=$(grep -c '^RESULT [^ ]* FAIL' "$res")
 	comp=$(sed -n 's/^Total for .*: \([0-9]*\), Succeeded: \([0-9]*\), Failed: \([0-9]*\), Warnings: \([0-9]*\)/\1 tests, \3 failed, \4 warnings/p' "$d/results/compliance.total" 2>/dev/null)
 	compe=$(sed -n 's/^Total for .*: \([0-9]*\), Succeeded: \([0-9]*\), Failed: \([0-9]*\), Warnings: \([0-9]*\)/\1 tests, \3 failed, \4 warnings/p' "$d/results/compliance-dmabuf.total" 2>/dev/null)
+	# a failure accepted as a known old-v4l-utils one is named in the summary
+	if grep -q 'known old-v4l-utils' "$res"; then
+		comp="$comp (known: v4l-utils $(sed -n 's/^v4l2-compliance \([0-9.]*\),.*/\1/p' "$d/results/compliance.log" | head -n 1) checks create_bufs max_num_buffers of kernel 6.8+ as reserved)"
+	fi
 	t=$(($(date +%s) - t0))
 	if [ "$nf" -eq 0 ] && [ "$np" -gt 0 ]; then verdict=PASS; else verdict=FAIL; fail=1; fi
 	summary+=("vm-test $k ($ZT_KVER): $verdict, $np passed, $nf failed; v4l2-compliance -s: ${comp:-none}; -s -e vivid: ${compe:-none}; ${t}s")
