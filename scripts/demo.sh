@@ -18,8 +18,10 @@ echo "== rendering the sample scene: two tag36h11 tags, clutter, noise -> $sampl
 echo "== pixel front on the CPU backend (blurred, magnitude and theta planes)"
 "$bin/zynqtag-planes" --out "$out" "$sample"
 
-if [ -x "$bin/zynqtag-detect" ]; then
-  echo "== AprilTag detection"
-  "$bin/zynqtag-detect" --draw "$out" "$sample"
-fi
+# The sample's camera: 640x480 with a 60 degree vertical field of view,
+# fx = fy = 240 / tan(30 deg) = 415.69, centre (319.5, 239.5) in OpenCV's convention.
+echo "== AprilTag detection and pose (tag 0 is 0.10 m, tag 7 is 0.08 m)"
+"$bin/zynqtag-detect" --draw "$out" --camera 415.69,415.69,319.5,239.5 \
+  --tag-size 0=0.10 --tag-size 7=0.08 "$sample"
+echo "== ground truth rendered with the scene: $out/sample.json"
 echo "== pictures are in $out/"
