@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "../common/json.hpp"
 #include "render.hpp"
 
 namespace zt::render {
@@ -11,22 +12,6 @@ std::string num(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.10g", v);
     return buf;
-}
-
-std::string esc(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        if (c == '"' || c == '\\')
-            o += '\\';
-        if (static_cast<unsigned char>(c) < 0x20) {
-            char b[8];
-            std::snprintf(b, sizeof b, "\\u%04x", c);
-            o += b;
-        } else {
-            o += c;
-        }
-    }
-    return o;
 }
 
 template <std::size_t N>
@@ -53,7 +38,7 @@ std::string pose(const Pose& p) {
 std::string truth_json(const Scene& s, const Rendered& r, const std::string& image_path) {
     std::ostringstream o;
     const CameraModel& c = s.camera;
-    o << "{\"image\": \"" << esc(image_path) << "\", \"width\": " << c.width
+    o << "{\"image\": \"" << zt::tools::json_escape(image_path) << "\", \"width\": " << c.width
       << ", \"height\": " << c.height << ",\n";
     o << " \"camera\": {\"fx\": " << num(c.fx) << ", \"fy\": " << num(c.fy)
       << ", \"cx\": " << num(c.cx) << ", \"cy\": " << num(c.cy) << ", \"dist\": [" << num(c.dist.k1)
@@ -69,7 +54,7 @@ std::string truth_json(const Scene& s, const Rendered& r, const std::string& ima
     o << " \"tags\": [";
     for (std::size_t i = 0; i < r.truth.size(); ++i) {
         const TagTruth& t = r.truth[i];
-        o << (i ? ",\n  " : "\n  ") << "{\"family\": \"" << esc(t.family) << "\", \"id\": " << t.id
+        o << (i ? ",\n  " : "\n  ") << "{\"family\": \"" << zt::tools::json_escape(t.family) << "\", \"id\": " << t.id
           << ", \"size\": " << num(t.size) << ", \"corners\": " << pts(t.corners)
           << ", \"center\": " << arr(t.center) << ", \"corners_opencv\": " << pts(t.corners_opencv)
           << ",\n   \"pose\": " << pose(t.pose) << ", \"camera_pose\": " << pose(t.camera_pose)
