@@ -2,50 +2,12 @@
 
 #include <stdexcept>
 
-extern "C" {
-#include <tag16h5.h>
-#include <tag25h9.h>
-#include <tag36h10.h>
-#include <tag36h11.h>
-#include <tagCircle21h7.h>
-#include <tagCircle49h12.h>
-#include <tagCustom48h12.h>
-#include <tagStandard41h12.h>
-#include <tagStandard52h13.h>
-}
+#include "families.hpp"
 
 namespace zt_test {
 
-namespace {
-struct Fam {
-    const char* name;
-    apriltag_family_t* (*create)();
-    void (*destroy)(apriltag_family_t*);
-};
-const Fam kFams[] = {
-    {"tag36h11", tag36h11_create, tag36h11_destroy},
-    {"tag36h10", tag36h10_create, tag36h10_destroy},
-    {"tag25h9", tag25h9_create, tag25h9_destroy},
-    {"tag16h5", tag16h5_create, tag16h5_destroy},
-    {"tagCircle21h7", tagCircle21h7_create, tagCircle21h7_destroy},
-    {"tagCircle49h12", tagCircle49h12_create, tagCircle49h12_destroy},
-    {"tagStandard41h12", tagStandard41h12_create, tagStandard41h12_destroy},
-    {"tagStandard52h13", tagStandard52h13_create, tagStandard52h13_destroy},
-    {"tagCustom48h12", tagCustom48h12_create, tagCustom48h12_destroy},
-};
-}  // namespace
-
-apriltag_family_t* create_family(const std::string& name) {
-    for (const Fam& f : kFams)
-        if (name == f.name)
-            return f.create();
-    throw std::runtime_error("unknown family " + name);
-}
-
-void destroy_family(const std::string& name, apriltag_family_t* fam) {
-    for (const Fam& f : kFams)
-        if (name == f.name)
-            return f.destroy(fam);
+apriltag_family_t* family(const std::string& name) {
+    return zt::render::family(name);
 }
 
 cv::Matx33d homography(const std::array<cv::Point2d, 4>& src,
@@ -135,7 +97,7 @@ cv::Mat render(const std::vector<TagPlacement>& tags, const SceneOptions& o) {
                    0, cv::INTER_LINEAR);
     }
     for (const TagPlacement& t : tags) {
-        apriltag_family_t* fam = create_family(t.family);
+        apriltag_family_t* fam = family(t.family);
         image_u8_t* im = apriltag_to_image(fam, t.id);
         const int T = fam->total_width, W = fam->width_at_border;
         const double b = (T - W) / 2.0;
@@ -155,7 +117,6 @@ cv::Mat render(const std::vector<TagPlacement>& tags, const SceneOptions& o) {
         cv::warpPerspective(tag, canvas, M, canvas.size(), cv::INTER_NEAREST,
                             cv::BORDER_TRANSPARENT);
         image_u8_destroy(im);
-        destroy_family(t.family, fam);
     }
     cv::Mat img;
     cv::resize(canvas, img, cv::Size(o.width, o.height), 0, 0, cv::INTER_AREA);

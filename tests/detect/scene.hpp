@@ -21,8 +21,8 @@ namespace zt_test {
 
 using Corners = std::array<std::array<double, 2>, 4>;
 
-apriltag_family_t* create_family(const std::string& name);
-void destroy_family(const std::string& name, apriltag_family_t* f);
+// libapriltag's family of that name (zt_render's, kept for the process).
+apriltag_family_t* family(const std::string& name);
 
 // 3x3 homography mapping src[k] to dst[k].
 cv::Matx33d homography(const std::array<cv::Point2d, 4>& src,

@@ -48,7 +48,7 @@ apriltag_detector_t* apriltag_for(const std::string& fam_name, float decimate) {
     for (const Entry& e : cache)
         if (e.fam == fam_name && e.decimate == decimate)
             return e.td;
-    apriltag_family_t* fam = zt_test::create_family(fam_name);  // kept: the detector refers to it
+    apriltag_family_t* fam = zt_test::family(fam_name);
     apriltag_detector_t* td = apriltag_detector_create();
     apriltag_detector_add_family_bits(td, fam, fam->ncodes > 10000 ? 1 : 2);
     td->quad_decimate = decimate;
@@ -135,9 +135,7 @@ SweepResult sweep(const std::string& fam, const std::vector<double>& sides,
                   const zt_test::SceneOptions& base, bool verbose) {
     SweepResult r;
     zt::Detector det({fam});
-    apriltag_family_t* af = zt_test::create_family(fam);
-    const int ncodes = static_cast<int>(af->ncodes);
-    zt_test::destroy_family(fam, af);
+    const int ncodes = static_cast<int>(zt_test::family(fam)->ncodes);
     int n = 0;
     for (double side : sides)
         for (double rot : rots)

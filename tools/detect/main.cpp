@@ -24,6 +24,8 @@
 #include <zynqtag/detector.hpp>
 #include <zynqtag/error.hpp>
 
+#include "../common/json.hpp"
+
 #include "pose_cli.hpp"
 
 namespace {
@@ -54,22 +56,7 @@ struct Options {
     zt::cli::PoseCli pose;  // --tag-size, --camera, --calib, --bundle (pose_cli.hpp)
 };
 
-std::string json_escape(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        if (c == '"' || c == '\\') {
-            o += '\\';
-            o += c;
-        } else if (static_cast<unsigned char>(c) < 0x20) {
-            char b[8];
-            std::snprintf(b, sizeof b, "\\u%04x", c);
-            o += b;
-        } else {
-            o += c;
-        }
-    }
-    return o;
-}
+using zt::tools::json_escape;
 
 std::string base_name(const std::string& path) {
     const size_t s = path.find_last_of('/');

@@ -504,23 +504,14 @@ struct Detector::Impl {
         SegFit& out = fits[c];
         out.valid = false;
         const uint32_t b = cstart[c], e = cstart[c + 1];
-        double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+        detail::LineFit fit;
         for (uint32_t i = b; i < e; i++) {
             const int x = points[i] & 0xFFFF, y = points[i] >> 16;
-            const double w = in.mag.at(x, y);
-            const double fx = x + 0.5, fy = y + 0.5;
-            sw += w;
-            sx += w * fx;
-            sy += w * fy;
-            sxx += w * fx * fx;
-            sxy += w * fx * fy;
-            syy += w * fy * fy;
+            fit.add(x + 0.5, y + 0.5, in.mag.at(x, y));
         }
-        const double mx = sx / sw, my = sy / sw;
-        const double cxx = sxx / sw - mx * mx, cxy = sxy / sw - mx * my, cyy = syy / sw - my * my;
-        // direction = principal axis of the weighted scatter
-        const double ang = 0.5 * std::atan2(2 * cxy, cxx - cyy);
-        double dx = std::cos(ang), dy = std::sin(ang);
+        double mx, my, dx, dy;
+        if (!fit.solve(mx, my, dx, dy))
+            return;
         double tmin = 1e30, tmax = -1e30;
         for (uint32_t i = b; i < e; i++) {
             const int x = points[i] & 0xFFFF, y = points[i] >> 16;

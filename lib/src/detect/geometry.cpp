@@ -128,28 +128,16 @@ bool refine_side(const GrayView& im, const Vec2& a, const Vec2& b, double sign, 
             }
             thr = std::max(0.3, 2.5 * std::sqrt(ss / sw0));
         }
-        double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+        LineFit fit;
         int n = 0;
         for (int i = 0; i < used; i++) {
             if (round == 1 && std::fabs((pxs[i] - mx) * -dy + (pys[i] - my) * dx) > thr)
                 continue;
-            const double w = pws[i], px = pxs[i], py = pys[i];
-            sw += w;
-            sx += w * px;
-            sy += w * py;
-            sxx += w * px * px;
-            sxy += w * px * py;
-            syy += w * py * py;
+            fit.add(pxs[i], pys[i], pws[i]);
             n++;
         }
-        if (n < 2 || !(sw > 0))
+        if (n < 2 || !fit.solve(mx, my, dx, dy))
             return false;
-        mx = sx / sw;
-        my = sy / sw;
-        const double cxx = sxx / sw - mx * mx, cxy = sxy / sw - mx * my, cyy = syy / sw - my * my;
-        const double ang = 0.5 * std::atan2(2 * cxy, cxx - cyy);
-        dx = std::cos(ang);
-        dy = std::sin(ang);
         if (dx * ux + dy * uy < 0) {
             dx = -dx;
             dy = -dy;

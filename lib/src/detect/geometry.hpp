@@ -32,6 +32,32 @@ inline bool intersect(const Vec2& a0, const Vec2& a1, const Vec2& b0, const Vec2
     return std::isfinite(out.x) && std::isfinite(out.y);
 }
 
+// Weighted total least squares line fit (the original's lsqFitXYW): the
+// weighted mean and the principal axis of the weighted scatter.
+struct LineFit {
+    double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+    void add(double x, double y, double w) {
+        sw += w;
+        sx += w * x;
+        sy += w * y;
+        sxx += w * x * x;
+        sxy += w * x * y;
+        syy += w * y * y;
+    }
+    // Mean (mx, my) and unit direction (dx, dy); false without weight.
+    bool solve(double& mx, double& my, double& dx, double& dy) const {
+        if (!(sw > 0))
+            return false;
+        mx = sx / sw;
+        my = sy / sw;
+        const double cxx = sxx / sw - mx * mx, cxy = sxy / sw - mx * my, cyy = syy / sw - my * my;
+        const double ang = 0.5 * std::atan2(2 * cxy, cxx - cyy);
+        dx = std::cos(ang);
+        dy = std::sin(ang);
+        return std::isfinite(mx) && std::isfinite(my);
+    }
+};
+
 // H (row-major 3x3) mapping tag coordinates src[k] to image points dst[k],
 // exact through the four correspondences (8x8 system, partial pivoting).
 bool homography4(const Vec2 src[4], const Vec2 dst[4], double H[9]);
