@@ -256,6 +256,7 @@ TEST(AccelCpu, ClosedFdAndNonDmabufFd) {
     const std::string m2 = message_of<zt::DeviceError>([&] { acc->dequeue(-1); });
     EXPECT_NE(m2.find("DMA_BUF_IOCTL_SYNC"), std::string::npos) << m2;
     EXPECT_EQ(acc->free_slots(), 2);
+    EXPECT_EQ(acc->stats().import_cache_misses, 1u);  // mapped once, kept in the cache
     // Too small for the frame: refused before anything is queued.
     const int tiny = ::memfd_create("tiny", MFD_CLOEXEC);
     ASSERT_EQ(::ftruncate(tiny, 100), 0);

@@ -80,8 +80,12 @@ struct AccelStats {
     uint64_t copied_inputs = 0;     // memory frames copied into the accelerator's buffers
     uint64_t zero_copy_inputs = 0;  // dmabufs used by the device (or CPU) in place
     uint64_t import_fallbacks = 0;  // dmabufs the device refused, copied instead
-    uint64_t frame_errors = 0;      // frames the device returned as failed
-    std::string last_fallback;      // why the last fallback happened
+    // Dmabufs met for the first time (or again after eviction): the V4L2
+    // backend binds them to a new OUTPUT index (the kernel maps them), the
+    // CPU backend maps them. A camera with B buffers costs B misses, then none.
+    uint64_t import_cache_misses = 0;
+    uint64_t frame_errors = 0;  // frames the device returned as failed
+    std::string last_fallback;  // why the last fallback happened
 };
 
 namespace detail {

@@ -59,6 +59,7 @@ class CaptureSource {
     int height() const;
     std::ptrdiff_t luma_stride() const;  // bytes per line of the luma plane
     bool zero_copy() const;              // frames come in place
+    int buffers() const;                 // buffers the device allocated
     uint64_t conversions() const;        // frames whose luma was extracted
     const std::string& description() const;
 

@@ -80,6 +80,7 @@ typedef struct zt_accel_stats {
 	uint64_t zero_copy_inputs;
 	uint64_t import_fallbacks;
 	uint64_t frame_errors;
+	uint64_t import_cache_misses;
 } zt_accel_stats;
 
 typedef struct zt_accel zt_accel;

@@ -229,6 +229,7 @@ zt_status zt_accel_stats_get(const zt_accel* a, zt_accel_stats* s) {
     s->zero_copy_inputs = st.zero_copy_inputs;
     s->import_fallbacks = st.import_fallbacks;
     s->frame_errors = st.frame_errors;
+    s->import_cache_misses = st.import_cache_misses;
     return ZT_OK;
 }
 

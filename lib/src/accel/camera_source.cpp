@@ -315,6 +315,9 @@ std::ptrdiff_t CaptureSource::luma_stride() const {
 bool CaptureSource::zero_copy() const {
     return impl_->in_place;
 }
+int CaptureSource::buffers() const {
+    return static_cast<int>(impl_->bufs.size());
+}
 uint64_t CaptureSource::conversions() const {
     return impl_->conversions;
 }

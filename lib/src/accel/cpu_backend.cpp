@@ -177,6 +177,7 @@ class CpuBackend final : public Backend {
         victim->dev = st.st_dev;
         victim->ino = st.st_ino;
         victim->last_use = ++use_clock_;
+        ++stats_.import_cache_misses;
         return *victim;
     }
 

@@ -588,6 +588,7 @@ class V4l2Backend final : public Backend {
         victim->dev = st.st_dev;
         victim->ino = st.st_ino;
         victim->last_use = ++use_clock_;
+        ++stats_.import_cache_misses;
         return *victim;
     }
 

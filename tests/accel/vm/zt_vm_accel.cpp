@@ -519,12 +519,16 @@ void check_vivid(uint32_t fourcc, const char* fname) {
                                    " frames, wrong " + std::to_string(bad) + ", zero-copy " +
                                    std::to_string(st.zero_copy_inputs) + ", fallbacks " +
                                    std::to_string(st.import_fallbacks) + ", copied " +
-                                   std::to_string(st.copied_inputs) + ", luma conversions " +
+                                   std::to_string(st.copied_inputs) + ", import cache misses " +
+                                   std::to_string(st.import_cache_misses) + ", luma conversions " +
                                    std::to_string(cam.conversions()) +
                                    (st.last_fallback.empty() ? "" : ", " + st.last_fallback);
         if (cam.zero_copy())
+            // Each of the camera's buffers is bound to an OUTPUT index once.
             check(bad == 0 && st.import_fallbacks == 0 &&
-                      st.zero_copy_inputs == static_cast<uint64_t>(total) && st.copied_inputs == 0,
+                      st.zero_copy_inputs == static_cast<uint64_t>(total) &&
+                      st.copied_inputs == 0 &&
+                      st.import_cache_misses <= static_cast<uint64_t>(cam.buffers()),
                   name, detail);
         else
             check(bad == 0 && st.copied_inputs == static_cast<uint64_t>(total) &&
