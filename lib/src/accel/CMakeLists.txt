@@ -12,15 +12,35 @@ target_sources(zynqtag PRIVATE
   v4l2_device.cpp)
 target_link_libraries(zynqtag PRIVATE Threads::Threads)
 
-# libdrm for the DRM dumb allocator on the host. The armhf cross build has no
-# target libdrm; there dmabuf.cpp issues the same DRM ioctls itself.
+# libdrm for the DRM dumb allocator. Host: pkg-config. armhf: libdrm2:armhf by
+# multiarch (its -dev package cannot be co-installed with the amd64 one, so the
+# cross build takes the architecture-independent headers of /usr/include/libdrm
+# and links the armhf shared object by its full name, as lib/src/detect does for
+# libapriltag). Without it dmabuf.cpp issues the same DRM ioctls itself.
+set(ZT_PC_REQUIRES_PRIVATE "" CACHE INTERNAL "pkg-config Requires.private of zynqtag")
 if(NOT ZT_CROSS_ARMHF)
   pkg_check_modules(LIBDRM IMPORTED_TARGET libdrm)
-endif()
-if(LIBDRM_FOUND)
-  target_link_libraries(zynqtag PRIVATE PkgConfig::LIBDRM)
-  target_compile_definitions(zynqtag PRIVATE ZT_HAVE_LIBDRM=1)
-  set(ZT_PC_REQUIRES_PRIVATE "libdrm" CACHE INTERNAL "pkg-config Requires.private of zynqtag")
+  if(LIBDRM_FOUND)
+    target_link_libraries(zynqtag PRIVATE PkgConfig::LIBDRM)
+    target_compile_definitions(zynqtag PRIVATE ZT_HAVE_LIBDRM=1)
+    set(ZT_PC_REQUIRES_PRIVATE "libdrm" CACHE INTERNAL "pkg-config Requires.private of zynqtag")
+  endif()
 else()
-  set(ZT_PC_REQUIRES_PRIVATE "" CACHE INTERNAL "pkg-config Requires.private of zynqtag")
+  find_path(ZT_DRM_INCLUDE xf86drm.h PATHS /usr/include/libdrm /usr/include
+    NO_CMAKE_FIND_ROOT_PATH NO_DEFAULT_PATH)
+  find_path(ZT_DRM_UAPI_INCLUDE drm.h PATHS /usr/include/libdrm NO_CMAKE_FIND_ROOT_PATH NO_DEFAULT_PATH)
+  find_library(ZT_DRM_LIB NAMES drm libdrm.so.2 PATHS /usr/lib/arm-linux-gnueabihf
+    NO_CMAKE_FIND_ROOT_PATH NO_DEFAULT_PATH)
+  if(ZT_DRM_INCLUDE AND ZT_DRM_UAPI_INCLUDE AND ZT_DRM_LIB)
+    # Only dmabuf.cpp gets /usr/include/libdrm (for drm.h); xf86drm.h itself is in
+    # /usr/include, which Debian's multiarch cross compilers search after their own.
+    set_property(SOURCE dmabuf.cpp TARGET_DIRECTORY zynqtag APPEND PROPERTY INCLUDE_DIRECTORIES
+      ${ZT_DRM_UAPI_INCLUDE})
+    set_property(SOURCE dmabuf.cpp TARGET_DIRECTORY zynqtag APPEND PROPERTY COMPILE_DEFINITIONS
+      ZT_HAVE_LIBDRM=1)
+    target_link_libraries(zynqtag PRIVATE ${ZT_DRM_LIB})
+    message(STATUS "libzynqtag (armhf): DRM allocator through libdrm (${ZT_DRM_LIB})")
+  else()
+    message(STATUS "libzynqtag (armhf): no libdrm2:armhf, DRM allocator on raw ioctls")
+  endif()
 endif()
