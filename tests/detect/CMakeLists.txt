@@ -4,7 +4,7 @@ if(ZT_CROSS_ARMHF)
   return()
 endif()
 add_library(zt_detect_scene STATIC scene.cpp)
-target_link_libraries(zt_detect_scene PUBLIC ${OpenCV_LIBS} zt_render apriltag apriltag-utils PRIVATE zt_warnings)
+target_link_libraries(zt_detect_scene PUBLIC zynqtag ${OpenCV_LIBS} apriltag apriltag-utils PRIVATE zt_warnings)
 target_include_directories(zt_detect_scene SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS} /usr/include/apriltag)
 
 add_executable(zt-test-detect test_detect.cpp)

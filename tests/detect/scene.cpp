@@ -2,12 +2,12 @@
 
 #include <stdexcept>
 
-#include "families.hpp"
+#include <zynqtag/family.hpp>
 
 namespace zt_test {
 
 apriltag_family_t* family(const std::string& name) {
-    return zt::render::family(name);
+    return zt::apriltag_family_of(name);
 }
 
 cv::Matx33d homography(const std::array<cv::Point2d, 4>& src,

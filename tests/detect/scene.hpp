@@ -21,7 +21,7 @@ namespace zt_test {
 
 using Corners = std::array<std::array<double, 2>, 4>;
 
-// libapriltag's family of that name (zt_render's, kept for the process).
+// libapriltag's family of that name (zt::apriltag_family_of, kept for the process).
 apriltag_family_t* family(const std::string& name);
 
 // 3x3 homography mapping src[k] to dst[k].

@@ -6,6 +6,10 @@
 #include <string>
 #include <vector>
 
+extern "C" {
+struct apriltag_family;  // libapriltag's apriltag_family_t
+}
+
 namespace zt {
 
 // One family. Bit i of a code (most significant first) is the cell at
@@ -29,5 +33,10 @@ const std::vector<std::string>& family_names();
 
 // The family of that name; throws InvalidArgument naming the known ones.
 TagFamily load_family(const std::string& name);
+
+// libapriltag's own family object of that name (tag36h11_create(), ...),
+// created on first use and kept until the process exits; for tools and tests
+// that render tags or call libapriltag. Thread-safe. Throws InvalidArgument.
+apriltag_family* apriltag_family_of(const std::string& name);
 
 }  // namespace zt
