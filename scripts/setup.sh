@@ -17,6 +17,8 @@ PACKAGES=(
   # the detector's tag families for armhf (multiarch; libapriltag-dev:armhf cannot be
   # co-installed with the amd64 one, so the cross build uses the shared headers)
   libapriltag3:armhf
+  # the accelerator's DRM dumb-buffer allocator for armhf (the VM's vgem test)
+  libdrm2:armhf
   # kernel module: cross build, checkpatch (from linux-source), sparse, VM bench
   bc bison flex libssl-dev libelf-dev kmod cpio xz-utils
   sparse linux-source qemu-system-arm
