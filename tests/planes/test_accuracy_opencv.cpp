@@ -36,8 +36,9 @@ Diff compare(const cv::Mat& gray, double sigma, double strong_mag) {
 
     zt::PlaneSet planes;
     planes.resize(gray.cols, gray.rows);
-    zt::CpuPlanes().compute({gray.data, gray.cols, gray.rows, static_cast<std::ptrdiff_t>(gray.step)},
-                            zt::blur_coefs_for_sigma(sigma), planes.out());
+    zt::CpuPlanes().compute(
+        {gray.data, gray.cols, gray.rows, static_cast<std::ptrdiff_t>(gray.step)},
+        zt::blur_coefs_for_sigma(sigma), planes.out());
     Diff d;
     double msum = 0, tsum = 0;
     for (int y = 0; y < gray.rows; ++y)
@@ -89,10 +90,12 @@ TEST(AccuracyVsOpenCV, MagnitudeAndTheta) {
     for (int kind = 0; kind < 2; ++kind) {
         for (double sigma : {0.0, 0.8, 1.5}) {
             const Diff d = compare(test_scene(kind), sigma, 32.0);
-            std::printf("%s sigma %.1f: |mag diff| - 0.5%% of mag: max %.3f; |mag diff| mean %.4f gray levels; "
-                        "|theta diff| max %.3f mean %.4f deg over %ld strong pixels\n",
-                        kind ? "tag scene" : "noise    ", sigma, d.mag_max, d.mag_mean,
-                        d.theta_max, d.theta_mean, d.strong);
+            std::printf(
+                "%s sigma %.1f: |mag diff| - 0.5%% of mag: max %.3f; |mag diff| mean %.4f gray "
+                "levels; "
+                "|theta diff| max %.3f mean %.4f deg over %ld strong pixels\n",
+                kind ? "tag scene" : "noise    ", sigma, d.mag_max, d.mag_mean, d.theta_max,
+                d.theta_mean, d.strong);
             // Bounds: quantisation of B to 1/16 gray level and of the
             // coefficients to 1/1024 (see docs/pixel-pipeline.md, "Accuracy").
             EXPECT_LE(d.mag_max, 0.5);

@@ -69,8 +69,8 @@ TEST(PixelMath, PolarEqualsSeparateFunctions) {
 
 TEST(PixelMath, ThetaQuadrants) {
     // +y is down the image: (0, 100) is a quarter turn. Within 6 units (0.033 deg).
-    const int32_t cases[][3] = {{100, 0, 0},        {0, 100, 16384}, {-100, 0, 32768},
-                                {0, -100, 49152},   {100, 100, 8192}, {-4080, -4080, 40960},
+    const int32_t cases[][3] = {{100, 0, 0},      {0, 100, 16384},  {-100, 0, 32768},
+                                {0, -100, 49152}, {100, 100, 8192}, {-4080, -4080, 40960},
                                 {4080, -1, 65535}};
     for (const auto& c : cases) {
         int d = zt_theta(c[0], c[1]) - c[2];

@@ -26,14 +26,17 @@ std::map<std::string, Mode>& modes() {
 }
 
 void usage() {
-    std::fprintf(stderr, "usage: zynqtag-bench MODE [--json] [--rounds N] [mode options]\nmodes:\n");
+    std::fprintf(stderr,
+                 "usage: zynqtag-bench MODE [--json] [--rounds N] [mode options]\nmodes:\n");
     for (const auto& [name, mode] : modes())
         std::fprintf(stderr, "  %-8s %s\n", name.c_str(), mode.help);
 }
 
 }  // namespace
 
-Registrar::Registrar(const char* name, const char* help, ModeFn fn) { modes()[name] = {help, fn}; }
+Registrar::Registrar(const char* name, const char* help, ModeFn fn) {
+    modes()[name] = {help, fn};
+}
 
 std::vector<Timing> compare(const std::vector<Candidate>& candidates, int rounds) {
     using clock = std::chrono::steady_clock;

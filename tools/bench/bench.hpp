@@ -45,7 +45,7 @@ std::vector<Timing> compare(const std::vector<Candidate>& candidates, int rounds
 
 // A table of rows with named numeric columns, plus ratios and notes.
 class Report {
-public:
+  public:
     explicit Report(std::string mode) : mode_(std::move(mode)) {}
     void info(const std::string& key, const std::string& value) { info_.emplace_back(key, value); }
     void row(const std::string& name, std::vector<std::pair<std::string, double>> cols) {
@@ -57,7 +57,7 @@ public:
     bool all_targets_met() const;
     void print(bool json) const;
 
-private:
+  private:
     std::string mode_;
     std::vector<std::pair<std::string, std::string>> info_;
     std::vector<std::pair<std::string, std::vector<std::pair<std::string, double>>>> rows_;

@@ -20,7 +20,8 @@ cv::Mat make_frame(int w, int h, unsigned seed) {
     std::uniform_real_distribution<float> u(0.f, 1.f);
     for (int i = 0; i < 40; ++i) {
         const cv::RotatedRect r(cv::Point2f(u(rng) * w, u(rng) * h),
-                                cv::Size2f(10.f + 60.f * u(rng), 10.f + 60.f * u(rng)), 360.f * u(rng));
+                                cv::Size2f(10.f + 60.f * u(rng), 10.f + 60.f * u(rng)),
+                                360.f * u(rng));
         cv::Point2f p[4];
         r.points(p);
         std::vector<cv::Point> poly(p, p + 4);

@@ -57,7 +57,8 @@ template <class T>
 void write_raw(const std::string& path, const zt::PlaneView<T>& p) {
     std::ofstream f(path, std::ios::binary);
     for (int y = 0; y < p.height && f; ++y)
-        f.write(reinterpret_cast<const char*>(p.row(y)), static_cast<std::streamsize>(sizeof(T)) * p.width);
+        f.write(reinterpret_cast<const char*>(p.row(y)),
+                static_cast<std::streamsize>(sizeof(T)) * p.width);
     if (!f)
         throw zt::IoError(path + ": cannot write: " + std::strerror(errno));
 }
@@ -136,16 +137,18 @@ void run(const std::string& path, const std::string& out, double sigma, bool ref
                 ++strong;
                 dir[t.at(x, y) >> 14] += 1;
             }
-    std::printf("%s: %dx%d, sigma %.2f (coefficients %u %u %u %u /1024), %s backend\n", path.c_str(),
-                img.cols, img.rows, sigma, k.c[0], k.c[1], k.c[2], k.c[3],
+    std::printf("%s: %dx%d, sigma %.2f (coefficients %u %u %u %u /1024), %s backend\n",
+                path.c_str(), img.cols, img.rows, sigma, k.c[0], k.c[1], k.c[2], k.c[3],
                 reference ? "reference" : "optimized CPU");
     std::printf("  blurred    min %3.0f  max %3.0f  mean %7.2f\n", sb.min, sb.max, sb.mean);
-    std::printf("  magnitude  min %3.0f  max %4.0f  mean %7.2f  (Q9.4: /16 = gray levels per 2 px)\n",
-                sm.min, sm.max, sm.mean);
-    std::printf("  theta      %ld strong-edge pixels (>= 16 gray levels): %.1f%% right, %.1f%% down, "
-                "%.1f%% left, %.1f%% up\n",
-                strong, strong ? 100 * dir[0] / strong : 0, strong ? 100 * dir[1] / strong : 0,
-                strong ? 100 * dir[2] / strong : 0, strong ? 100 * dir[3] / strong : 0);
+    std::printf(
+        "  magnitude  min %3.0f  max %4.0f  mean %7.2f  (Q9.4: /16 = gray levels per 2 px)\n",
+        sm.min, sm.max, sm.mean);
+    std::printf(
+        "  theta      %ld strong-edge pixels (>= 16 gray levels): %.1f%% right, %.1f%% down, "
+        "%.1f%% left, %.1f%% up\n",
+        strong, strong ? 100 * dir[0] / strong : 0, strong ? 100 * dir[1] / strong : 0,
+        strong ? 100 * dir[2] / strong : 0, strong ? 100 * dir[3] / strong : 0);
     std::printf("  wrote %s-{blur,magnitude,theta}.png%s\n", base.c_str(),
                 raw ? " and .{blur,mag,theta}.raw" : "");
 }

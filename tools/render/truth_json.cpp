@@ -54,10 +54,11 @@ std::string truth_json(const Scene& s, const Rendered& r, const std::string& ima
     o << " \"tags\": [";
     for (std::size_t i = 0; i < r.truth.size(); ++i) {
         const TagTruth& t = r.truth[i];
-        o << (i ? ",\n  " : "\n  ") << "{\"family\": \"" << zt::tools::json_escape(t.family) << "\", \"id\": " << t.id
-          << ", \"size\": " << num(t.size) << ", \"corners\": " << pts(t.corners)
-          << ", \"center\": " << arr(t.center) << ", \"corners_opencv\": " << pts(t.corners_opencv)
-          << ",\n   \"pose\": " << pose(t.pose) << ", \"camera_pose\": " << pose(t.camera_pose)
+        o << (i ? ",\n  " : "\n  ") << "{\"family\": \"" << zt::tools::json_escape(t.family)
+          << "\", \"id\": " << t.id << ", \"size\": " << num(t.size)
+          << ", \"corners\": " << pts(t.corners) << ", \"center\": " << arr(t.center)
+          << ", \"corners_opencv\": " << pts(t.corners_opencv) << ",\n   \"pose\": " << pose(t.pose)
+          << ", \"camera_pose\": " << pose(t.camera_pose)
           << ", \"in_image\": " << (t.in_image ? "true" : "false")
           << ", \"occluded\": " << (t.occluded ? "true" : "false")
           << ", \"facing\": " << (t.facing ? "true" : "false") << "}";

@@ -5,8 +5,8 @@
 
 #include <vector>
 
-#include <zynqtag/image.hpp>
 #include <zynqtag/pixel.h>
+#include <zynqtag/image.hpp>
 
 namespace zt {
 
@@ -25,13 +25,13 @@ void planes_reference(const GrayView& in, const zt_blur_coefs& k, const PlanesOu
 // after the first frame of a given width it makes no heap allocation. One
 // object per thread; compute_rows lets a worker pool split a frame in bands.
 class CpuPlanes {
-public:
+  public:
     void compute(const GrayView& in, const zt_blur_coefs& k, const PlanesOut& out);
     // Rows [y0, y1) of the output; the caller checks the arguments once.
     void compute_rows(const GrayView& in, const zt_blur_coefs& k, const PlanesOut& out, int y0,
                       int y1);
 
-private:
+  private:
     std::vector<uint32_t> vsum_;  // vertical Q8.10 sums of one line, with border columns
     std::vector<uint32_t> blur_;  // three lines of Q8.4 blurred values (rolling)
 };

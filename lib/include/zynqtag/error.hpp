@@ -9,36 +9,36 @@
 namespace zt {
 
 class Error : public std::runtime_error {
-public:
+  public:
     explicit Error(const std::string& what, int err = 0) : std::runtime_error(what), errno_(err) {}
     int error_code() const noexcept { return errno_; }  // errno, or 0
 
-private:
+  private:
     int errno_;
 };
 
 // The caller passed something the library or device cannot take.
 class InvalidArgument : public Error {
-public:
+  public:
     using Error::Error;
 };
 
 // A system call or ioctl on a device failed.
 class DeviceError : public Error {
-public:
+  public:
     // "/dev/video0: VIDIOC_QBUF: Invalid argument"
     DeviceError(const std::string& device, const std::string& op, int err);
 };
 
 // A file could not be read or written.
 class IoError : public Error {
-public:
+  public:
     using Error::Error;
 };
 
 // A wait ran out of time (pipelined dequeue, device completion).
 class Timeout : public Error {
-public:
+  public:
     using Error::Error;
 };
 

@@ -19,8 +19,9 @@ struct PlaneView {
     std::ptrdiff_t stride = 0;  // bytes from one line to the next
 
     T* row(int y) const {
-        return reinterpret_cast<T*>(reinterpret_cast<unsigned char*>(const_cast<std::remove_const_t<T>*>(data)) +
-                                    static_cast<std::ptrdiff_t>(y) * stride);
+        return reinterpret_cast<T*>(
+            reinterpret_cast<unsigned char*>(const_cast<std::remove_const_t<T>*>(data)) +
+            static_cast<std::ptrdiff_t>(y) * stride);
     }
     T& at(int x, int y) const { return row(y)[x]; }
     bool empty() const { return data == nullptr; }
@@ -35,9 +36,9 @@ using ConstPlane16 = PlaneView<const uint16_t>;
 // Where the pixel front writes its planes. A plane whose data is null is not
 // computed (as the core's plane-enable register does).
 struct PlanesOut {
-    Plane8 blur;   // blurred image, 8 bits
-    Plane16 mag;   // gradient magnitude, Q9.4
-    Plane16 theta; // gradient direction, 65536 == 2 pi
+    Plane8 blur;    // blurred image, 8 bits
+    Plane16 mag;    // gradient magnitude, Q9.4
+    Plane16 theta;  // gradient direction, 65536 == 2 pi
 };
 
 // What the detector reads.
@@ -51,7 +52,7 @@ struct PlanesIn {
 // every line starts on a cache line (and on the core's 8-byte beat).
 template <class T>
 class Image {
-public:
+  public:
     static constexpr std::ptrdiff_t kAlign = 64;
 
     Image() = default;
@@ -60,11 +61,14 @@ public:
     // Reallocates only when the new size needs more memory than held.
     void resize(int width, int height) {
         const std::ptrdiff_t stride =
-            (static_cast<std::ptrdiff_t>(width) * static_cast<std::ptrdiff_t>(sizeof(T)) + kAlign - 1) /
+            (static_cast<std::ptrdiff_t>(width) * static_cast<std::ptrdiff_t>(sizeof(T)) + kAlign -
+             1) /
             kAlign * kAlign;
-        const std::size_t bytes = static_cast<std::size_t>(stride) * static_cast<std::size_t>(height);
+        const std::size_t bytes =
+            static_cast<std::size_t>(stride) * static_cast<std::size_t>(height);
         if (bytes > capacity_) {
-            buf_.reset(static_cast<unsigned char*>(::operator new[](bytes, std::align_val_t(kAlign))));
+            buf_.reset(
+                static_cast<unsigned char*>(::operator new[](bytes, std::align_val_t(kAlign))));
             capacity_ = bytes;
         }
         width_ = width;
@@ -82,9 +86,11 @@ public:
     PlaneView<T> view() { return {data(), width_, height_, stride_}; }
     PlaneView<const T> view() const { return {data(), width_, height_, stride_}; }
 
-private:
+  private:
     struct Free {
-        void operator()(unsigned char* p) const { ::operator delete[](p, std::align_val_t(kAlign)); }
+        void operator()(unsigned char* p) const {
+            ::operator delete[](p, std::align_val_t(kAlign));
+        }
     };
     std::unique_ptr<unsigned char[], Free> buf_;
     std::size_t capacity_ = 0;

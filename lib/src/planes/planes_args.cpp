@@ -24,8 +24,8 @@ void check_plane(const char* name, const PlaneView<T>& p, int width, int height)
         return;
     if (p.width != width || p.height != height)
         throw InvalidArgument(std::string(name) + " plane is " + std::to_string(p.width) + "x" +
-                              std::to_string(p.height) + ", the frame is " +
-                              std::to_string(width) + "x" + std::to_string(height));
+                              std::to_string(p.height) + ", the frame is " + std::to_string(width) +
+                              "x" + std::to_string(height));
     if (p.stride < static_cast<std::ptrdiff_t>(sizeof(T)) * width)
         throw InvalidArgument(std::string(name) + " plane stride " + std::to_string(p.stride) +
                               " is smaller than a line of " +
@@ -40,11 +40,10 @@ void check_planes_args(const GrayView& in, const PlanesOut& out) {
         throw InvalidArgument("input frame has no data");
     if (in.width < ZT_MIN_WIDTH || in.width > ZT_MAX_WIDTH || in.height < ZT_MIN_HEIGHT ||
         in.height > ZT_MAX_HEIGHT)
-        throw InvalidArgument("frame size " + std::to_string(in.width) + "x" +
-                              std::to_string(in.height) + " is outside " +
-                              std::to_string(ZT_MIN_WIDTH) + "x" + std::to_string(ZT_MIN_HEIGHT) +
-                              ".." + std::to_string(ZT_MAX_WIDTH) + "x" +
-                              std::to_string(ZT_MAX_HEIGHT));
+        throw InvalidArgument(
+            "frame size " + std::to_string(in.width) + "x" + std::to_string(in.height) +
+            " is outside " + std::to_string(ZT_MIN_WIDTH) + "x" + std::to_string(ZT_MIN_HEIGHT) +
+            ".." + std::to_string(ZT_MAX_WIDTH) + "x" + std::to_string(ZT_MAX_HEIGHT));
     if (in.stride < in.width)
         throw InvalidArgument("input stride " + std::to_string(in.stride) +
                               " is smaller than the width " + std::to_string(in.width));

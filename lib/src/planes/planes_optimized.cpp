@@ -60,8 +60,7 @@ ZT_SIMD_CLONES void magnitude_line(const uint16_t* __restrict up, const uint16_t
 }
 
 ZT_SIMD_CLONES void theta_line(const uint16_t* __restrict up, const uint16_t* __restrict mid,
-                               const uint16_t* __restrict down, int w,
-                               uint16_t* __restrict theta) {
+                               const uint16_t* __restrict down, int w, uint16_t* __restrict theta) {
     for (int x = 0; x < w; ++x)  // ZT_VECTORIZE
         theta[x] = zt_theta(zt_gradient(mid[x + 1], mid[x - 1]), zt_gradient(down[x], up[x]));
 }

@@ -17,7 +17,8 @@ void planes_reference(const GrayView& in, const zt_blur_coefs& k, const PlanesOu
     // B, the blurred image in Q8.4: vertical pass, then horizontal, no rounding between.
     std::vector<uint32_t> blurred(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
     auto b_at = [&](int x, int y) -> uint32_t {
-        return blurred[static_cast<std::size_t>(zt_clamp_coord(y, h)) * static_cast<std::size_t>(w) +
+        return blurred[static_cast<std::size_t>(zt_clamp_coord(y, h)) *
+                           static_cast<std::size_t>(w) +
                        static_cast<std::size_t>(zt_clamp_coord(x, w))];
     };
     for (int y = 0; y < h; ++y) {
