@@ -34,13 +34,13 @@ demo: setup build
 	@scripts/demo.sh $(BUILD)
 
 ctest: build
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD) && ctest --output-on-failure --no-label-summary -j $(JOBS)
 
 -include mk/*.mk
 
 # Every test. ctest runs last so its summary line ends the output.
 test: setup build armhf $(TEST_PREREQS)
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD) && ctest --output-on-failure --no-label-summary -j $(JOBS)
 
 install: build
 	cmake --install $(BUILD) $(if $(PREFIX),--prefix $(PREFIX))
