@@ -3,6 +3,9 @@
 // "../common/json.hpp".
 #pragma once
 
+#include <array>
+#include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <string>
 
@@ -25,6 +28,24 @@ inline std::string json_escape(const std::string& s) {
         }
     }
     return out;
+}
+
+// A number with 10 significant digits; JSON has no NaN or infinity: null.
+inline std::string json_number(double v) {
+    if (!std::isfinite(v))
+        return "null";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", v);
+    return buf;
+}
+
+// [a0, a1, ...]
+template <std::size_t N>
+std::string json_array(const std::array<double, N>& a) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < N; ++i)
+        out += (i ? ", " : "") + json_number(a[i]);
+    return out + "]";
 }
 
 }  // namespace zt::tools

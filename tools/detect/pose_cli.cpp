@@ -1,5 +1,7 @@
 #include "pose_cli.hpp"
 
+#include "../common/json.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -10,36 +12,17 @@
 namespace zt::cli {
 namespace {
 
-std::string num(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.9g", v);
-    return b;
-}
-
-template <std::size_t N>
-std::string arr(const std::array<double, N>& a) {
-    std::string o = "[";
-    for (std::size_t i = 0; i < N; ++i)
-        o += (i ? ", " : "") + num(a[i]);
-    return o + "]";
-}
-
-std::string esc(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        if (c == '"' || c == '\\')
-            o += '\\';
-        o += static_cast<unsigned char>(c) < 0x20 ? ' ' : c;
-    }
-    return o;
-}
+using zt::tools::json_array;
+using zt::tools::json_escape;
+using zt::tools::json_number;
 
 std::string pose_json(const PoseResult& p) {
-    std::string o = "{\"R\": " + arr(p.best.pose.R) + ", \"t\": " + arr(p.best.pose.t) +
-                    ", \"error\": " + num(p.best.error) + ", \"alt\": ";
+    std::string o = "{\"R\": " + json_array(p.best.pose.R) +
+                    ", \"t\": " + json_array(p.best.pose.t) +
+                    ", \"error\": " + json_number(p.best.error) + ", \"alt\": ";
     if (p.alt.valid)
-        o += "{\"R\": " + arr(p.alt.pose.R) + ", \"t\": " + arr(p.alt.pose.t) +
-             ", \"error\": " + num(p.alt.error) + "}";
+        o += "{\"R\": " + json_array(p.alt.pose.R) + ", \"t\": " + json_array(p.alt.pose.t) +
+             ", \"error\": " + json_number(p.alt.error) + "}";
     else
         o += "null";
     std::array<double, 6> sd;
@@ -47,9 +30,9 @@ std::string pose_json(const PoseResult& p) {
         sd[static_cast<std::size_t>(k)] =
             std::sqrt(std::max(0.0, p.covariance[static_cast<std::size_t>(7 * k)]));
     const CameraInTag c = camera_in_tag(p.best.pose);
-    o += ", \"std\": " + arr(sd) + ", \"camera\": {\"R\": " + arr(c.pose.R) +
-         ", \"t\": " + arr(c.pose.t) + ", \"pitch\": " + num(c.pitch_deg) +
-         ", \"roll\": " + num(c.roll_deg) + ", \"yaw\": " + num(c.yaw_deg) + "}}";
+    o += ", \"std\": " + json_array(sd) + ", \"camera\": {\"R\": " + json_array(c.pose.R) +
+         ", \"t\": " + json_array(c.pose.t) + ", \"pitch\": " + json_number(c.pitch_deg) +
+         ", \"roll\": " + json_number(c.roll_deg) + ", \"yaw\": " + json_number(c.yaw_deg) + "}}";
     return o;
 }
 
@@ -189,7 +172,7 @@ std::string PoseCli::json(const Detection& d, int width, int height) const {
     PoseResult p;
     std::string why;
     if (!pose_of(d, width, height, p, why))
-        return ", \"pose\": null, \"pose_failure\": \"" + esc(why) + "\"";
+        return ", \"pose\": null, \"pose_failure\": \"" + json_escape(why) + "\"";
     return ", \"pose\": " + pose_json(p);
 }
 
@@ -213,7 +196,7 @@ std::string PoseCli::frame_json(const std::vector<Detection>& dets, int width, i
                ", \"pose\": " + pose_json(p) + "}";
     } catch (const InvalidArgument& e) {
         return ", \"bundle\": {\"tags_used\": " + std::to_string(used) +
-               ", \"pose\": null, \"pose_failure\": \"" + esc(e.what()) + "\"}";
+               ", \"pose\": null, \"pose_failure\": \"" + json_escape(e.what()) + "\"}";
     }
 }
 
@@ -230,7 +213,7 @@ std::string PoseCli::text(const Detection& d, int width, int height) const {
                   "    pose: t = (%.4f, %.4f, %.4f) m, error %.3f px, alt error %s; camera pitch "
                   "%.2f roll %.2f yaw %.2f deg\n",
                   p.best.pose.t[0], p.best.pose.t[1], p.best.pose.t[2], p.best.error,
-                  p.alt.valid ? num(p.alt.error).c_str() : "none", c.pitch_deg, c.roll_deg,
+                  p.alt.valid ? json_number(p.alt.error).c_str() : "none", c.pitch_deg, c.roll_deg,
                   c.yaw_deg);
     return b;
 }

@@ -8,29 +8,18 @@
 namespace zt::render {
 namespace {
 
-std::string num(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.10g", v);
-    return buf;
-}
-
-template <std::size_t N>
-std::string arr(const std::array<double, N>& a) {
-    std::string o = "[";
-    for (std::size_t i = 0; i < N; ++i)
-        o += (i ? ", " : "") + num(a[i]);
-    return o + "]";
-}
+using zt::tools::json_array;
+using zt::tools::json_number;
 
 std::string pts(const std::array<std::array<double, 2>, 4>& p) {
     std::string o = "[";
     for (int i = 0; i < 4; ++i)
-        o += (i ? ", " : "") + arr(p[i]);
+        o += (i ? ", " : "") + json_array(p[i]);
     return o + "]";
 }
 
 std::string pose(const Pose& p) {
-    return "{\"R\": " + arr(p.R) + ", \"t\": " + arr(p.t) + "}";
+    return "{\"R\": " + json_array(p.R) + ", \"t\": " + json_array(p.t) + "}";
 }
 
 }  // namespace
@@ -40,23 +29,25 @@ std::string truth_json(const Scene& s, const Rendered& r, const std::string& ima
     const CameraModel& c = s.camera;
     o << "{\"image\": \"" << zt::tools::json_escape(image_path) << "\", \"width\": " << c.width
       << ", \"height\": " << c.height << ",\n";
-    o << " \"camera\": {\"fx\": " << num(c.fx) << ", \"fy\": " << num(c.fy)
-      << ", \"cx\": " << num(c.cx) << ", \"cy\": " << num(c.cy) << ", \"dist\": [" << num(c.dist.k1)
-      << ", " << num(c.dist.k2) << ", " << num(c.dist.p1) << ", " << num(c.dist.p2) << ", "
-      << num(c.dist.k3) << "], \"pixel_convention\": \"opencv\"},\n";
+    o << " \"camera\": {\"fx\": " << json_number(c.fx) << ", \"fy\": " << json_number(c.fy)
+      << ", \"cx\": " << json_number(c.cx) << ", \"cy\": " << json_number(c.cy) << ", \"dist\": ["
+      << json_number(c.dist.k1) << ", " << json_number(c.dist.k2) << ", " << json_number(c.dist.p1)
+      << ", " << json_number(c.dist.p2) << ", " << json_number(c.dist.k3)
+      << "], \"pixel_convention\": \"opencv\"},\n";
     o << " \"corner_convention\": \"apriltag3\",\n";
     o << " \"render\": {\"supersample\": " << s.supersample
-      << ", \"noise_sigma\": " << num(s.noise_sigma) << ", \"blur_sigma\": " << num(s.blur_sigma)
-      << ", \"motion\": [" << num(s.motion_px) << ", " << num(s.motion_deg)
-      << "], \"illumination\": [" << num(s.illum_gx) << ", " << num(s.illum_gy)
+      << ", \"noise_sigma\": " << json_number(s.noise_sigma)
+      << ", \"blur_sigma\": " << json_number(s.blur_sigma) << ", \"motion\": ["
+      << json_number(s.motion_px) << ", " << json_number(s.motion_deg) << "], \"illumination\": ["
+      << json_number(s.illum_gx) << ", " << json_number(s.illum_gy)
       << "], \"occluders\": " << s.occluders.size() << ", \"clutter\": " << s.clutter.size()
       << ", \"seed\": " << s.seed << "},\n";
     o << " \"tags\": [";
     for (std::size_t i = 0; i < r.truth.size(); ++i) {
         const TagTruth& t = r.truth[i];
         o << (i ? ",\n  " : "\n  ") << "{\"family\": \"" << zt::tools::json_escape(t.family)
-          << "\", \"id\": " << t.id << ", \"size\": " << num(t.size)
-          << ", \"corners\": " << pts(t.corners) << ", \"center\": " << arr(t.center)
+          << "\", \"id\": " << t.id << ", \"size\": " << json_number(t.size)
+          << ", \"corners\": " << pts(t.corners) << ", \"center\": " << json_array(t.center)
           << ", \"corners_opencv\": " << pts(t.corners_opencv) << ",\n   \"pose\": " << pose(t.pose)
           << ", \"camera_pose\": " << pose(t.camera_pose)
           << ", \"in_image\": " << (t.in_image ? "true" : "false")
