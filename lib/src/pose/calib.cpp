@@ -49,6 +49,29 @@ int parse_int(const std::string& s, const std::string& where) {
     return static_cast<int>(v[0]);
 }
 
+// The first of `names` that is an opencv-matrix (rows, cols, data), in either
+// syntax: `node` finds a named node in the text, `field` a field inside it.
+template <class Node, class Field>
+Matrix find_matrix(const std::string& text, const std::vector<std::string>& names,
+                   const std::string& file, Node node, Field field) {
+    Matrix m;
+    for (const auto& n : names) {
+        std::string body;
+        if (!node(text, n, body))
+            continue;
+        const std::string where = file + ": " + n;
+        std::string rows, cols, data;
+        if (!field(body, "rows", rows) || !field(body, "cols", cols) || !field(body, "data", data))
+            throw InvalidArgument(where + ": not an opencv-matrix (rows, cols, data)");
+        m.rows = parse_int(rows, where + " rows");
+        m.cols = parse_int(cols, where + " cols");
+        m.data = parse_numbers(data, where + " data");
+        m.found = true;
+        return m;
+    }
+    return m;
+}
+
 // ---- XML: <name
 // type_id="opencv-matrix"><rows>..</rows><cols>..</cols><dt>d</dt><data>..</data></name>
 bool xml_element(const std::string& text, const std::string& tag, std::string& body,
@@ -75,23 +98,10 @@ bool xml_element(const std::string& text, const std::string& tag, std::string& b
 
 Matrix xml_matrix(const std::string& text, const std::vector<std::string>& names,
                   const std::string& file) {
-    Matrix m;
-    for (const auto& n : names) {
-        std::string body;
-        if (!xml_element(text, n, body))
-            continue;
-        const std::string where = file + ": " + n;
-        std::string rows, cols, data;
-        if (!xml_element(body, "rows", rows) || !xml_element(body, "cols", cols) ||
-            !xml_element(body, "data", data))
-            throw InvalidArgument(where + ": not an opencv-matrix (rows, cols, data)");
-        m.rows = parse_int(rows, where + " rows");
-        m.cols = parse_int(cols, where + " cols");
-        m.data = parse_numbers(data, where + " data");
-        m.found = true;
-        return m;
-    }
-    return m;
+    const auto element = [](const std::string& t, const std::string& tag, std::string& body) {
+        return xml_element(t, tag, body);
+    };
+    return find_matrix(text, names, file, element, element);
 }
 
 bool xml_scalar(const std::string& text, const std::string& name, int& out,
@@ -176,23 +186,7 @@ bool yaml_field(const std::string& block, const std::string& field, std::string&
 
 Matrix yaml_matrix(const std::string& text, const std::vector<std::string>& names,
                    const std::string& file) {
-    Matrix m;
-    for (const auto& n : names) {
-        std::string block;
-        if (!yaml_block(text, n, block))
-            continue;
-        const std::string where = file + ": " + n;
-        std::string rows, cols, data;
-        if (!yaml_field(block, "rows", rows) || !yaml_field(block, "cols", cols) ||
-            !yaml_field(block, "data", data))
-            throw InvalidArgument(where + ": not an opencv-matrix (rows, cols, data)");
-        m.rows = parse_int(rows, where + " rows");
-        m.cols = parse_int(cols, where + " cols");
-        m.data = parse_numbers(data, where + " data");
-        m.found = true;
-        return m;
-    }
-    return m;
+    return find_matrix(text, names, file, yaml_block, yaml_field);
 }
 
 bool yaml_scalar(const std::string& text, const std::string& name, int& out,
