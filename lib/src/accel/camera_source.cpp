@@ -73,18 +73,8 @@ bool offers(const detail::V4l2Node& n, uint32_t type, uint32_t fourcc) {
 }
 
 std::string first_capture_node() {
-    std::vector<std::pair<int, std::string>> nodes;
-    if (DIR* d = ::opendir("/dev")) {
-        while (dirent* e = ::readdir(d)) {
-            int n;
-            char tail;
-            if (std::sscanf(e->d_name, "video%d%c", &n, &tail) == 1)
-                nodes.emplace_back(n, std::string("/dev/") + e->d_name);
-        }
-        ::closedir(d);
-    }
-    std::sort(nodes.begin(), nodes.end());
-    for (const auto& [n, path] : nodes) {
+    for (const std::string& name : detail::video_node_names()) {
+        const std::string path = "/dev/" + name;
         try {
             detail::V4l2Node node(path);
             if (node.is_capture() &&

@@ -633,20 +633,9 @@ std::unique_ptr<Backend> make_v4l2_backend(const AccelConfig& cfg, const std::st
 }
 
 std::string find_zynqtag_device(std::string& reason) {
-    std::vector<std::pair<int, std::string>> nodes;
-    if (DIR* d = ::opendir("/dev")) {
-        while (dirent* e = ::readdir(d)) {
-            int n;
-            char tail;
-            if (std::sscanf(e->d_name, "video%d%c", &n, &tail) == 1)
-                nodes.emplace_back(n, e->d_name);
-        }
-        ::closedir(d);
-    }
-    std::sort(nodes.begin(), nodes.end());
     std::string seen;
     // sysfs names first (cheap, no open), then QUERYCAP to confirm.
-    for (const auto& [n, name] : nodes) {
+    for (const std::string& name : video_node_names()) {
         const std::string sys = read_line("/sys/class/video4linux/" + name + "/name");
         const std::string dev = "/dev/" + name;
         try {

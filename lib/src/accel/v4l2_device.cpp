@@ -1,12 +1,15 @@
 // Internal V4L2 node wrapper (v4l2_device.hpp).
 #include "accel/v4l2_device.hpp"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/ioctl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 
 #include <zynqtag/error.hpp>
@@ -60,6 +63,24 @@ short V4l2Node::wait(short events, int timeout_ms) const {
     if (r < 0)
         fail("poll", errno);
     return r == 0 ? 0 : p.revents;
+}
+
+std::vector<std::string> video_node_names() {
+    std::vector<std::pair<int, std::string>> nodes;
+    if (DIR* d = ::opendir("/dev")) {
+        while (dirent* e = ::readdir(d)) {
+            int n;
+            char tail;
+            if (std::sscanf(e->d_name, "video%d%c", &n, &tail) == 1)
+                nodes.emplace_back(n, e->d_name);
+        }
+        ::closedir(d);
+    }
+    std::sort(nodes.begin(), nodes.end());
+    std::vector<std::string> names;
+    for (auto& node : nodes)
+        names.push_back(std::move(node.second));
+    return names;
 }
 
 std::string fourcc_str(uint32_t f) {

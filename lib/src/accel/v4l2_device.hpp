@@ -6,6 +6,7 @@
 #include <linux/videodev2.h>
 
 #include <string>
+#include <vector>
 
 #include <zynqtag/unique_fd.hpp>
 
@@ -48,5 +49,8 @@ class V4l2Node {
 
 // "GREY", "YUYV" for a fourcc.
 std::string fourcc_str(uint32_t fourcc);
+
+// The /dev/videoN node names ("video0", ...), in order of N.
+std::vector<std::string> video_node_names();
 
 }  // namespace zt::detail
