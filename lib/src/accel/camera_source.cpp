@@ -4,7 +4,6 @@
 #include <fcntl.h>
 #include <poll.h>
 
-#include <dirent.h>
 #include <algorithm>
 #include <cerrno>
 #include <cstring>

@@ -19,7 +19,6 @@
 //    (EXPBUF) and map the exported dmabufs; Outputs read them between
 //    DMA_BUF_IOCTL_SYNC START and END.
 // Every wait is a poll with the remaining timeout; the nodes are non-blocking.
-#include <dirent.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/epoll.h>
