@@ -33,7 +33,7 @@ class CpuPlanes {
 
   private:
     std::vector<uint32_t> vsum_;  // vertical Q8.10 sums of one line, with border columns
-    std::vector<uint32_t> blur_;  // three lines of Q8.4 blurred values (rolling)
+    std::vector<uint16_t> blur_;  // three lines of Q8.4 blurred values (rolling)
 };
 
 }  // namespace zt

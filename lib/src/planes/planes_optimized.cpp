@@ -93,9 +93,9 @@ void CpuPlanes::compute_rows(const GrayView& in, const zt_blur_coefs& k, const P
     if (vsum_.size() < vs_len)
         vsum_.resize(vs_len);
     if (blur_.size() < 3 * b_len)
-        blur_.resize(3 * b_len);  // u32 storage holds three u16 lines and more
+        blur_.resize(3 * b_len);
     uint32_t* vs = vsum_.data() + kPadV;
-    uint16_t* ring = reinterpret_cast<uint16_t*>(blur_.data());
+    uint16_t* ring = blur_.data();
     int ring_row[3] = {-1, -1, -1};  // which clamped B line each slot holds
 
     // Pointer to line r of B (r clamped into the frame), computing it if needed.
