@@ -8,7 +8,7 @@
 //
 // The per-pixel arithmetic is include/zynqtag/pixel.h's, called as is; this file
 // only moves pixels: line buffers, windows, borders, beats and bursts. Formats
-// (pixel.h): pixel Q8.0, vertical sum Q8.10 (18 bits), blurred B Q8.4 (12 bits),
+// (pixel.h): pixel Q8.0, pass value Q8.6 (14 bits), blurred B Q8.4 (12 bits),
 // gradients Q9.4 signed (13 bits), magnitude Q9.4, theta binary angle.
 //
 // Borders are replicated (the spec's rule for the blur and for the gradient on
@@ -31,7 +31,7 @@ static_assert(ZT_HLS_MAX_BEATS_U8 == (ZT_HLS_MAX_WIDTH + 7) / 8, "beats of a gra
 static_assert(ZT_HLS_MAX_BEATS_U16 == (2 * ZT_HLS_MAX_WIDTH + 7) / 8, "beats of a 16-bit line");
 static_assert(ZT_BLUR_TAPS == 7 && ZT_BLUR_RADIUS == 3, "the windows are built for 7 taps");
 // Widths of the internal values, for valid coefficients (unit gain in Q0.10).
-static_assert(255u * ZT_COEF_ONE < (1u << 18), "vertical sum fits 18 bits");
+static_assert((255u << ZT_PASS_FRAC_BITS) < (1u << 14), "a pass value fits 14 bits");
 static_assert(ZT_BLUR_MAX < (1u << 12), "blurred value fits 12 bits");
 
 #ifndef __SYNTHESIS__
@@ -62,7 +62,7 @@ static_assert(ZT_BLUR_MAX < (1u << 12), "blurred value fits 12 bits");
 
 namespace {
 
-typedef ap_uint<18> zt_vsum_t;  // vertical 7-tap sum, Q8.10
+typedef ap_uint<14> zt_pass_t;  // a line after the vertical pass, Q8.6 (0..16320)
 typedef ap_uint<12> zt_blur_t;  // blurred value B, Q8.4
 
 // Central differences at one pixel, Q9.4 signed (13 bits used).
@@ -211,13 +211,13 @@ PACK_U16:
 // Pixel side: line buffers, windows and the shared per-pixel arithmetic.
 // ---------------------------------------------------------------------------
 
-// Vertical 7-tap pass on 8-bit pixels: Q8.10 sums. Six line buffers hold the
+// Vertical 7-tap pass on 8-bit pixels: Q8.6 values. Six line buffers hold the
 // six lines above the incoming one; each is a BRAM read and written once per
 // clock at the same column (the lines shift up per column, so no row-index
 // multiplexers are needed). Above the top, the lines are filled with line 0;
 // below the bottom, the newest line (line height-1) is fed in again.
 void blur_vertical(hls::stream<uint8_t>& in, uint16_t width, uint16_t height, uint32_t pixels,
-                   uint32_t coef01, uint32_t coef23, hls::stream<zt_vsum_t>& out) {
+                   uint32_t coef01, uint32_t coef23, hls::stream<zt_pass_t>& out) {
     uint8_t lines[ZT_BLUR_TAPS - 1][ZT_HLS_MAX_WIDTH];
 #pragma HLS ARRAY_PARTITION variable = lines complete dim = 1
 #pragma HLS BIND_STORAGE variable = lines type = ram_s2p impl = bram
@@ -238,8 +238,10 @@ VBLUR:
             stored[t] = lines[t][x];
         }
         const uint8_t newest = r < height ? in.read() : stored[ZT_BLUR_TAPS - 2];
-        uint32_t taps[ZT_BLUR_TAPS];
+        uint8_t taps[ZT_BLUR_TAPS];
+        int16_t values[ZT_BLUR_TAPS];
 #pragma HLS ARRAY_PARTITION variable = taps complete
+#pragma HLS ARRAY_PARTITION variable = values complete
     VBLUR_TAPS:
         for (unsigned t = 0; t < ZT_BLUR_TAPS - 1; ++t) {
 #pragma HLS UNROLL
@@ -249,10 +251,15 @@ VBLUR:
     VBLUR_SHIFT:
         for (unsigned t = 0; t < ZT_BLUR_TAPS - 1; ++t) {
 #pragma HLS UNROLL
-            lines[t][x] = static_cast<uint8_t>(taps[t + 1]);
+            lines[t][x] = taps[t + 1];
+        }
+    VBLUR_VALUES:
+        for (unsigned t = 0; t < ZT_BLUR_TAPS; ++t) {
+#pragma HLS UNROLL
+            values[t] = zt_blur_pixel(taps[t]);
         }
         if (r >= kLag)
-            out.write(zt_vsum_t(zt_blur_tap7(taps, &k)));
+            out.write(zt_pass_t(zt_blur_tap7(values, &k)));
         if (x + 1u == width) {
             x = 0;
             ++r;
@@ -262,12 +269,12 @@ VBLUR:
     }
 }
 
-// Horizontal 7-tap pass on the Q8.10 sums, then rounding to B (Q8.4). A 7-wide
-// shift register; at the start of a line it is filled with the first sum, past
-// the end the last sum is shifted in again.
-void blur_horizontal(hls::stream<zt_vsum_t>& in, uint16_t width, uint16_t height, uint32_t pixels,
+// Horizontal 7-tap pass on the Q8.6 values, then rounding to B (Q8.4). A 7-wide
+// shift register; at the start of a line it is filled with the first value, past
+// the end the last value is shifted in again.
+void blur_horizontal(hls::stream<zt_pass_t>& in, uint16_t width, uint16_t height, uint32_t pixels,
                      uint32_t coef01, uint32_t coef23, hls::stream<zt_blur_t>& out) {
-    uint32_t window[ZT_BLUR_TAPS] = {};
+    int16_t window[ZT_BLUR_TAPS] = {};
 #pragma HLS ARRAY_PARTITION variable = window complete
     const zt_blur_coefs k = unpack_coefs(coef01, coef23);
     const uint32_t line = uint32_t{width} + kLag;
@@ -277,7 +284,8 @@ HBLUR:
     for (uint32_t i = 0; i < total; ++i) {
 #pragma HLS PIPELINE II = 1
 #pragma HLS LOOP_TRIPCOUNT min = 304 max = 4200448 avg = 308640
-        const uint32_t newest = c < width ? in.read().to_uint() : window[ZT_BLUR_TAPS - 1];
+        const int16_t newest =
+            c < width ? static_cast<int16_t>(in.read().to_uint()) : window[ZT_BLUR_TAPS - 1];
     HBLUR_SHIFT:
         for (unsigned t = 0; t < ZT_BLUR_TAPS - 1; ++t) {
 #pragma HLS UNROLL
@@ -335,8 +343,8 @@ GRAD:
         }
         if (r >= 1 && c >= 1) {
             zt_grad_t g;
-            g.gx = static_cast<int16_t>(zt_gradient(win[1][2], win[1][0]));
-            g.gy = static_cast<int16_t>(zt_gradient(win[2][1], win[0][1]));
+            g.gx = zt_gradient(win[1][2], win[1][0]);
+            g.gy = zt_gradient(win[2][1], win[0][1]);
             blurred.write(zt_blur_t(win[1][1]));
             grad.write(g);
         }
@@ -349,9 +357,10 @@ GRAD:
     }
 }
 
-// Magnitude and theta from one CORDIC (zt_polar: 12 vectoring iterations,
-// shifts and adds, then one constant gain multiply), unrolled in the pipeline;
-// no division.
+// Magnitude and theta from one datapath (zt_polar: octant fold, a leading-zero
+// normalisation, a Newton reciprocal and two short polynomials: 16 multiplies
+// of 16 x 16 bits, each one DSP48 slice), pipelined at one pixel per clock;
+// no division, no tables.
 void polar_stage(hls::stream<zt_grad_t>& in, uint32_t pixels, hls::stream<uint16_t>& mag_out,
                  hls::stream<uint16_t>& theta_out) {
 POLAR:
@@ -385,7 +394,7 @@ void zt_core_dataflow(uint16_t width, uint16_t height, uint32_t pixels, uint32_t
 #pragma HLS DATAFLOW
     hls::stream<zt_beat_t> src_beats("src_beats");
     hls::stream<uint8_t> gray("gray");
-    hls::stream<zt_vsum_t> vsums("vsums");
+    hls::stream<zt_pass_t> vsums("vsums");
     hls::stream<zt_blur_t> blurred("blurred");
     hls::stream<zt_blur_t> centre("centre");
     hls::stream<zt_grad_t> grad("grad");

@@ -72,7 +72,7 @@ struct zt_model {
 	u32 finish_late_ms;
 
 	/* line buffers, used only by the work item */
-	u32 *vsum;			/* vertical pass, Q8.10, one line */
+	s16 *vsum;			/* vertical pass, Q8.6, one line */
 	u16 *brow[ZT_MODEL_ROWS];	/* blurred B, Q8.4, one line each */
 	s32 brow_y[ZT_MODEL_ROWS];
 };
@@ -86,21 +86,21 @@ static void zt_model_blur_line(struct zt_model *m, const u8 *src,
 			       const struct zt_job *job, s32 y, u16 *out)
 {
 	s32 w = job->width, h = job->height;
-	u32 t[ZT_BLUR_TAPS];
+	s16 t[ZT_BLUR_TAPS];
 	s32 x, i;
 
 	for (x = 0; x < w; x++) {
 		for (i = 0; i < ZT_BLUR_TAPS; i++) {
 			s32 yy = zt_clamp_coord(y - ZT_BLUR_RADIUS + i, h);
 
-			t[i] = src[(size_t)yy * job->src_stride + x];
+			t[i] = zt_blur_pixel(src[(size_t)yy * job->src_stride + x]);
 		}
 		m->vsum[x] = zt_blur_tap7(t, &job->coefs);
 	}
 	for (x = 0; x < w; x++) {
 		for (i = 0; i < ZT_BLUR_TAPS; i++)
 			t[i] = m->vsum[zt_clamp_coord(x - ZT_BLUR_RADIUS + i, w)];
-		out[x] = (u16)zt_blur_finish(zt_blur_tap7(t, &job->coefs));
+		out[x] = zt_blur_finish(zt_blur_tap7(t, &job->coefs));
 	}
 }
 
@@ -146,9 +146,9 @@ static void zt_model_compute(struct zt_model *m, const struct zt_job *job,
 		u8 *tl = theta ? theta + (size_t)y * job->theta_stride : NULL;
 
 		for (x = 0; x < w; x++) {
-			s32 gx = zt_gradient(cur[zt_clamp_coord(x + 1, w)],
+			s16 gx = zt_gradient(cur[zt_clamp_coord(x + 1, w)],
 					     cur[zt_clamp_coord(x - 1, w)]);
-			s32 gy = zt_gradient(next[x], prev[x]);
+			s16 gy = zt_gradient(next[x], prev[x]);
 			u16 mg, th;
 
 			zt_polar(gx, gy, &mg, &th);

@@ -15,12 +15,16 @@
  * Fixed-point formats (Qm.n = m integer bits, n fraction bits):
  *   input pixel       Q8.0   0..255
  *   blur coefficient  Q0.10  c[0..3], c[0] + 2*(c[1] + c[2] + c[3]) == 1024
- *   vertical sum      Q8.10  0..261120           (18 bits)
- *   2-D sum           Q8.20  0..267386880        (28 bits)
- *   blurred B         Q8.4   0..4080             (12 bits, rounded)
- *   gradient gx, gy   Q9.4   -4080..4080         (13 bits signed)
- *   magnitude         Q9.4   0..5770  sqrt(gx^2 + gy^2) within 1 LSB (CORDIC)
- *   theta             binary angle, 65536 == 2 pi, atan2(gy, gx), y down
+ *   blur pass value   Q8.6   0..16320   after each 7-tap pass (int16)
+ *   blurred B         Q8.4   0..4080    (12 bits, rounded)
+ *   gradient gx, gy   Q9.4   -4080..4080 (int16)
+ *   magnitude         Q9.4   0..5770, within 0.75 LSB of sqrt(gx^2 + gy^2)
+ *   theta             binary angle, 65536 == 2 pi, atan2(gy, gx), y down,
+ *                     within 0.01 degree of the exact angle
+ *
+ * Every intermediate value fits 16 bits and every product is the high half of
+ * a 16 x 16 bit multiply: on CPUs that is one SIMD lane of 16 bits (32 pixels
+ * per AVX-512 instruction, 8 per NEON one), in the FPGA one DSP slice.
  */
 #ifndef ZYNQTAG_PIXEL_H
 #define ZYNQTAG_PIXEL_H
@@ -43,25 +47,16 @@
 #define ZT_COEF_BITS 10
 #define ZT_COEF_ONE (1u << ZT_COEF_BITS)
 #define ZT_BLUR_FRAC_BITS 4
+#define ZT_PASS_FRAC_BITS 6 /* Q8.6 between and after the two passes */
 /* sigma in hundredths of a pixel; 0 means no blur */
 #define ZT_SIGMA_MAX_CENTI 200
 #define ZT_SIGMA_DEFAULT_CENTI 80
 
 /* Largest values of each plane, for consumers that scale them. */
 #define ZT_BLUR_MAX (255u << ZT_BLUR_FRAC_BITS)
-#define ZT_GRAD_MAX ((int32_t)ZT_BLUR_MAX)
+#define ZT_GRAD_MAX ((int16_t)ZT_BLUR_MAX)
 #define ZT_MAG_MAX 5770u
 #define ZT_THETA_ONE_TURN 65536u
-
-/* CORDIC iterations: the residual angle is < atan(2^-11) = 0.028 deg, well
- * inside the 0.1 degree budget, and each iteration is a pipeline stage in the
- * FPGA and ~6 vector operations on a CPU.
- */
-#define ZT_CORDIC_ITERATIONS 12
-/* Gradients are scaled up before CORDIC so shifts lose no precision.
- * 4080 * sqrt(2) * 1.647 (CORDIC gain) << 16 < 2^31: int32 never overflows.
- */
-#define ZT_CORDIC_PRESHIFT 16
 
 /* Fixed-trip loops of the per-pixel functions are unrolled completely: in the
  * FPGA they become pipeline stages, on CPUs the vectorizer needs straight
@@ -141,95 +136,233 @@ static inline void zt_blur_coefs_from_sigma(uint32_t sigma_centi,
 }
 
 /* ------------------------------------------------------------------ */
-/* Per-pixel arithmetic                                                */
+/* 16-bit fixed-point primitives                                       */
 /* ------------------------------------------------------------------ */
 
-/* One 7-tap symmetric pass. t[3] is the centre sample. Used vertically on
- * 8-bit pixels (result Q8.10) and then horizontally on those sums (Q8.20).
- * No rounding between the passes, so the order of the passes is free.
+/* High half of a 16 x 16 bit product, unsigned and signed. The product is
+ * written in 64 bits on purpose: GCC then keeps the 16-bit operand types and
+ * vectorizes the multiply as one pmulhuw / pmulhw (vmull + vshrn on NEON);
+ * with a 32-bit product it widens chains of these multiplies to 32-bit lanes.
+ * Vitis HLS and compilers for 32-bit targets size the multiply by its operands.
  */
-static inline uint32_t zt_blur_tap7(const uint32_t t[ZT_BLUR_TAPS],
-				    const struct zt_blur_coefs *k)
+static inline uint16_t zt_mulhi_u16(uint16_t a, uint16_t b)
 {
-	return k->c[0] * t[3] + k->c[1] * (t[2] + t[4]) +
-	       k->c[2] * (t[1] + t[5]) + k->c[3] * (t[0] + t[6]);
+	return (uint16_t)(((uint64_t)a * b) >> 16);
 }
 
-/* Q8.20 2-D sum to the Q8.4 blurred value B, rounded half up. */
-static inline uint32_t zt_blur_finish(uint32_t sum_q20)
+static inline int16_t zt_mulhi_s16(int16_t a, int16_t b)
 {
-	return (sum_q20 + (1u << 15)) >> 16;
+	return (int16_t)(((int64_t)a * b) >> 16);
+}
+
+/* ------------------------------------------------------------------ */
+/* Stage 1: Gaussian blur                                              */
+/* ------------------------------------------------------------------ */
+
+/* An input pixel as a pass value, Q8.6. */
+static inline int16_t zt_blur_pixel(uint8_t p)
+{
+	return (int16_t)(p << ZT_PASS_FRAC_BITS);
+}
+
+/*
+ * One 7-tap symmetric pass on Q8.6 values; t[3] is the centre. Used vertically
+ * on zt_blur_pixel() values and then horizontally on the results. Written as
+ * the centre plus each weighted pair's difference from it,
+ *     t3 + sum_i floor(c_i * (t[3-i] + t[3+i] - 2 t3) / 1024),
+ * which equals the weighted sum before the floors (c0 = 1024 - 2 sum c_i) but
+ * keeps every term in 16 bits: the differences are within +-32640, c_i << 6 <
+ * 2^15, and a flat input (all differences 0) passes through exactly. The
+ * result stays in 0..16320 for any input in that range (each floor loses less
+ * than one unit; see docs/pixel-pipeline.md for the bound).
+ */
+static inline int16_t zt_blur_tap7(const int16_t t[ZT_BLUR_TAPS],
+				   const struct zt_blur_coefs *k)
+{
+	const int16_t twice = (int16_t)(2 * t[3]);
+
+	return (int16_t)(t[3] +
+		zt_mulhi_s16((int16_t)(t[2] + t[4] - twice), (int16_t)(k->c[1] << 6)) +
+		zt_mulhi_s16((int16_t)(t[1] + t[5] - twice), (int16_t)(k->c[2] << 6)) +
+		zt_mulhi_s16((int16_t)(t[0] + t[6] - twice), (int16_t)(k->c[3] << 6)));
+}
+
+/* Q8.6 result of the second pass to the Q8.4 blurred value B, rounded half up.
+ * The second pass can end at most 2 units below 0, so B >= 0.
+ */
+static inline uint16_t zt_blur_finish(int16_t h)
+{
+	return (uint16_t)((int16_t)(h + 2) >> 2);
 }
 
 /* Q8.4 blurred value to the 8-bit blurred plane, rounded half up. */
-static inline uint8_t zt_blur_to_u8(uint32_t b_q4)
+static inline uint8_t zt_blur_to_u8(uint16_t b_q4)
 {
-	return (uint8_t)((b_q4 + (1u << (ZT_BLUR_FRAC_BITS - 1))) >>
+	return (uint8_t)((uint16_t)(b_q4 + (1u << (ZT_BLUR_FRAC_BITS - 1))) >>
 			 ZT_BLUR_FRAC_BITS);
 }
+
+/* ------------------------------------------------------------------ */
+/* Stage 2: gradient                                                   */
+/* ------------------------------------------------------------------ */
 
 /* Central difference of the blurred image; callers pass the clamped
  * (replicated-border) neighbours, B(x+1) - B(x-1).
  */
-static inline int32_t zt_gradient(uint32_t b_next, uint32_t b_prev)
+static inline int16_t zt_gradient(uint16_t b_next, uint16_t b_prev)
 {
-	return (int32_t)b_next - (int32_t)b_prev;
+	return (int16_t)(b_next - b_prev);
 }
 
-/* atan(2^-i) as a 32-bit binary angle (2^32 == 2 pi), rounded. */
-#define ZT_CORDIC_ATAN_TABLE                                                  \
-	{                                                                     \
-		0x20000000u, 0x12e4051eu, 0x09fb385bu, 0x051111d4u,           \
-		0x028b0d43u, 0x0145d7e1u, 0x00a2f61eu, 0x00517c55u,           \
-		0x0028be53u, 0x00145f2fu, 0x000a2f98u, 0x000517ccu,           \
-	}
+/* ------------------------------------------------------------------ */
+/* Stage 3: magnitude and theta                                        */
+/* ------------------------------------------------------------------ */
 
-/* 1 / prod(sqrt(1 + 2^-2i)), i < 12, the inverse CORDIC gain, in Q0.16. */
-#define ZT_CORDIC_INV_GAIN_Q16 39797u
-/* The CORDIC x is |g| * gain << ZT_CORDIC_PRESHIFT; it is taken >> 14 (16 bits)
- * before the gain multiply so the product fits 32 bits.
+/* tan(pi/8) in Q0.16, rounded up: the unrotated ratio never exceeds it. */
+#define ZT_TAN_PI_8_Q16 27146u
+/* Linear seed of 1/D on [0.5, 1): 48/17 - 32/17 D, Q1.15 (relative error 1/17).
+ * 48/17 does not fit 16 bits; the subtraction wraps to the right value.
  */
-#define ZT_CORDIC_MAG_SHIFT 14
+#define ZT_RECIP_SEED_A 92521u
+#define ZT_RECIP_SEED_B 61681u
+/* atan(t) = t (A1 - u (A3 - u A5)), t in Q0.16, u = t^2 in Q0.17, result in
+ * 2^-18 turn: a minimax fit on t in [0, tan(pi/8)], error 3.5e-6 rad.
+ * (The coefficients are the fit's, scaled and rounded; docs/pixel-pipeline.md
+ * gives the fit and the error budget.)
+ */
+#define ZT_ATAN_A1 41719u
+#define ZT_ATAN_A3 6892u
+#define ZT_ATAN_A5 1706u
+/* sqrt(1 + t^2) = H0 + u (H1 - u H2) in Q1.15, fitted on the same range. */
+#define ZT_HYPOT_H0 32769u
+#define ZT_HYPOT_H1 8179u
+#define ZT_HYPOT_H2 906u
+/* 1/sqrt(2) in Q0.16, and the factor that stands for 1 (d - 1 for d >= 1) */
+#define ZT_INV_SQRT2_Q16 46341u
+#define ZT_ONE_Q16 65535u
+/* binary angles, 2^-16 turn */
+#define ZT_ANGLE_QUARTER 16384u
+#define ZT_ANGLE_HALF 32768u
+#define ZT_ANGLE_EIGHTH 8192u
+
+/* One normalisation step: if d < 2^(16 - shift), scale d and n by 2^shift. */
+static inline void zt_normalize_step(uint16_t *d, uint16_t *n, unsigned int shift)
+{
+	/* a 16-bit limit: a 32-bit one lets GCC widen the test to 32-bit lanes */
+	const uint16_t limit = (uint16_t)(1u << (16 - shift));
+	const int small = *d < limit;
+
+	*d = small ? (uint16_t)(*d << shift) : *d;
+	*n = small ? (uint16_t)(*n << shift) : *n;
+}
+
+/* The state that zt_polar's first stage hands on: what a pipeline register
+ * carries in the FPGA, and what the CPU backend keeps per pixel between its
+ * per-stage loops over a line.
+ */
+struct zt_polar_state {
+	uint16_t num;	/* numerator of the ratio t, normalised with den */
+	uint16_t den;	/* denominator, normalised to [2^15, 2^16) (0 for g = 0) */
+	uint16_t scale;	/* |g| = scale * sqrt(1 + t^2) / 4 */
+	uint16_t base;	/* theta = base + a or base - a, a = atan(t) */
+	uint16_t flip;	/* 0xffff: minus, 0: plus */
+};
 
 /*
- * Polar form of the gradient, by CORDIC in vectoring mode: shifts and adds
- * only, one shared datapath for both planes.
- *   theta: atan2(gy, gx) as a 16-bit binary angle (65536 == 2 pi); (0,0) -> 0.
- *   mag:   |g| in Q9.4, within 1 LSB of sqrt(gx^2 + gy^2), at most ZT_MAG_MAX.
- * The left half-plane is folded onto the right by a half turn first, so the
- * iterations start within their +-99.7 degree convergence range. Written
- * branch-free (selects, not jumps) so compilers vectorize it.
+ * Stage 1: fold the gradient into the first octant, 0 <= y <= x, and, above
+ * pi/8, rotate it by -pi/4, so that the ratio t = num / den <= tan(pi/8):
+ * t = y / x, or (x - y) / (x + y) after the rotation. Short polynomials are
+ * exact enough on that range. Then normalise den to [2^15, 2^16) by four
+ * conditional shifts (the FPGA's leading-zero count), num with it. Each fold
+ * maps the octant's angle a to C - a or -a, so together they are base +- a.
+ * Domain: |gx|, |gy| <= ZT_GRAD_MAX.
  */
-static inline void zt_polar(int32_t gx, int32_t gy, uint16_t *mag,
+static inline struct zt_polar_state zt_polar_fold(int16_t gx, int16_t gy)
+{
+	const uint16_t ax = (uint16_t)(gx < 0 ? -gx : gx);
+	const uint16_t ay = (uint16_t)(gy < 0 ? -gy : gy);
+	const int steep = ay > ax, left = gx < 0, up = gy < 0;
+	const uint16_t x = steep ? ay : ax;
+	const uint16_t y = steep ? ax : ay;
+	const int rot = y > zt_mulhi_u16(x, ZT_TAN_PI_8_Q16);
+	const uint16_t num = rot ? (uint16_t)(x - y) : y;
+	const uint16_t den = rot ? (uint16_t)(x + y) : x; /* <= 8160 */
+	const uint16_t den8 = (uint16_t)(den << 3);
+	struct zt_polar_state f;
+	uint16_t base;
+
+	f.den = den8;
+	f.num = (uint16_t)(num << 3);
+	zt_normalize_step(&f.den, &f.num, 8);
+	zt_normalize_step(&f.den, &f.num, 4);
+	zt_normalize_step(&f.den, &f.num, 2);
+	zt_normalize_step(&f.den, &f.num, 1);
+	/* the rotation shrinks |g| by sqrt(2); ZT_ONE_Q16 keeps den8 - 1 */
+	f.scale = zt_mulhi_u16(den8, rot ? ZT_INV_SQRT2_Q16 : ZT_ONE_Q16);
+	base = rot ? (uint16_t)ZT_ANGLE_EIGHTH : 0u;
+	base = steep ? (uint16_t)(ZT_ANGLE_QUARTER - base) : base;
+	base = left ? (uint16_t)(ZT_ANGLE_HALF - base) : base;
+	base = up ? (uint16_t)(0u - base) : base;
+	f.base = base;
+	f.flip = (rot ^ steep ^ left ^ up) ? 0xffffu : 0u;
+	return f;
+}
+
+/* One Newton step for r = 1/D, Q1.15: r (2 - D r). */
+static inline uint16_t zt_recip_step(uint16_t d, uint16_t r)
+{
+	return (uint16_t)(zt_mulhi_u16(r, (uint16_t)(0u - zt_mulhi_u16(d, r))) << 1);
+}
+
+/* Stage 2: t = num / den in Q0.16, by the reciprocal of D = den / 2^16 in
+ * [0.5, 1): a linear seed and two Newton steps (relative error < 2^-14).
+ */
+static inline uint16_t zt_polar_ratio(uint16_t num, uint16_t den)
+{
+	uint16_t r = (uint16_t)(ZT_RECIP_SEED_A - zt_mulhi_u16(den, ZT_RECIP_SEED_B));
+
+	r = zt_recip_step(den, r);
+	r = zt_recip_step(den, r);
+	/* this << 1, like u's below, keeps the next multiply's operands 16-bit
+	 * typed for the vectorizer (see zt_mulhi_u16)
+	 */
+	return (uint16_t)(zt_mulhi_u16(num, r) << 1);
+}
+
+/* Stage 3: atan(t) and sqrt(1 + t^2) by polynomials in u = t^2, then the
+ * folds undone: theta = base +- atan(t), |g| = scale * sqrt(1 + t^2).
+ */
+static inline void zt_polar_finish(uint16_t t, const struct zt_polar_state *f,
+				   uint16_t *mag, uint16_t *theta)
+{
+	const uint16_t u = (uint16_t)(zt_mulhi_u16(t, t) << 1); /* Q0.17 */
+	const uint16_t a18 = zt_mulhi_u16(t, (uint16_t)(ZT_ATAN_A1 -
+		zt_mulhi_u16(u, (uint16_t)(ZT_ATAN_A3 - zt_mulhi_u16(u, ZT_ATAN_A5)))));
+	const uint16_t a = (uint16_t)((uint16_t)(a18 + 2u) >> 2); /* 2^-16 turn */
+	const uint16_t h = (uint16_t)(ZT_HYPOT_H0 +
+		zt_mulhi_u16(u, (uint16_t)(ZT_HYPOT_H1 - zt_mulhi_u16(u, ZT_HYPOT_H2))));
+
+	*theta = (uint16_t)(f->base + (uint16_t)((a ^ f->flip) - f->flip));
+	*mag = (uint16_t)((uint16_t)(zt_mulhi_u16(f->scale, h) + 2u) >> 2);
+}
+
+/*
+ * Polar form of the gradient, with 16-bit multiplies and adds only (no
+ * division, no floating point, no tables), one datapath for both planes:
+ *   theta: atan2(gy, gx) as a 16-bit binary angle (65536 == 2 pi); (0,0) -> 0.
+ *   mag:   |g| in Q9.4, within 0.75 LSB of sqrt(gx^2 + gy^2), <= ZT_MAG_MAX.
+ * Three stages, branch-free (selects, not jumps), so compilers vectorize each.
+ */
+static inline void zt_polar(int16_t gx, int16_t gy, uint16_t *mag,
 			    uint16_t *theta)
 {
-	static const uint32_t atan_table[ZT_CORDIC_ITERATIONS] =
-		ZT_CORDIC_ATAN_TABLE;
-	const int32_t left = gx < 0;
-	int32_t x = (left ? -gx : gx) * (1 << ZT_CORDIC_PRESHIFT);
-	int32_t y = (left ? -gy : gy) * (1 << ZT_CORDIC_PRESHIFT);
-	uint32_t angle = left ? 0x80000000u : 0u;
-	uint32_t m;
-	int i;
+	const struct zt_polar_state f = zt_polar_fold(gx, gy);
 
-	ZT_UNROLL_LOOP
-	for (i = 0; i < ZT_CORDIC_ITERATIONS; i++) {
-		ZT_UNROLL_BODY
-		const int32_t xs = x >> i, ys = y >> i;
-		const int32_t down = y > 0;
-
-		x += down ? ys : -ys;
-		y -= down ? xs : -xs;
-		angle += down ? atan_table[i] : 0u - atan_table[i];
-	}
-	m = ((uint32_t)x >> ZT_CORDIC_MAG_SHIFT) * ZT_CORDIC_INV_GAIN_Q16;
-	*mag = (uint16_t)((m + (1u << (2 * ZT_CORDIC_PRESHIFT - ZT_CORDIC_MAG_SHIFT - 1))) >>
-			  (2 * ZT_CORDIC_PRESHIFT - ZT_CORDIC_MAG_SHIFT));
-	*theta = (gx | gy) ? (uint16_t)((angle + 0x8000u) >> 16) : 0;
+	zt_polar_finish(zt_polar_ratio(f.num, f.den), &f, mag, theta);
 }
 
 /* The magnitude plane alone (same datapath as zt_polar). */
-static inline uint16_t zt_magnitude(int32_t gx, int32_t gy)
+static inline uint16_t zt_magnitude(int16_t gx, int16_t gy)
 {
 	uint16_t mag, theta;
 
@@ -238,7 +371,7 @@ static inline uint16_t zt_magnitude(int32_t gx, int32_t gy)
 }
 
 /* The theta plane alone (same datapath as zt_polar). */
-static inline uint16_t zt_theta(int32_t gx, int32_t gy)
+static inline uint16_t zt_theta(int16_t gx, int16_t gy)
 {
 	uint16_t mag, theta;
 

@@ -1,6 +1,7 @@
 // The one definition (include/zynqtag/pixel.h) against exact mathematics.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -33,11 +34,12 @@ TEST(PixelMath, ThetaWithinTenthOfADegreeExhaustive) {
     std::printf("theta: worst error %.5f deg (%.3f units) at gx=%d gy=%d over %ld pairs\n",
                 worst_deg, worst, worst_gx, worst_gy,
                 static_cast<long>(2 * ZT_GRAD_MAX + 1) * (2 * ZT_GRAD_MAX + 1) - 1);
-    EXPECT_LE(worst_deg, 0.1);
+    EXPECT_LE(worst_deg, 0.1);   // the requirement
+    EXPECT_LE(worst_deg, 0.01);  // what pixel.h documents
     EXPECT_EQ(zt_theta(0, 0), 0);
 }
 
-TEST(PixelMath, MagnitudeWithinOneLsbExhaustive) {
+TEST(PixelMath, MagnitudeWithinThreeQuartersOfAnLsbExhaustive) {
     double worst = 0;
     long exact_count = 0, total = 0;
     uint32_t largest = 0;
@@ -53,7 +55,7 @@ TEST(PixelMath, MagnitudeWithinOneLsbExhaustive) {
     }
     std::printf("magnitude: worst error %.4f LSB; %.3f%% equal to round(sqrt)\n", worst,
                 100.0 * exact_count / total);
-    EXPECT_LT(worst, 1.0);
+    EXPECT_LE(worst, 0.75);
     EXPECT_EQ(largest, ZT_MAG_MAX);
 }
 
@@ -90,6 +92,8 @@ TEST(PixelMath, BlurCoefficientsAreANormalisedGaussian) {
         EXPECT_GE(k.c[0], k.c[1]);
         EXPECT_GE(k.c[1], k.c[2]);
         EXPECT_GE(k.c[2], k.c[3]);
+        EXPECT_LT(k.c[1], 512) << "side taps << 6 must fit int16";
+        EXPECT_GT(k.c[0], 48) << "keeps each pass non-negative (docs/pixel-pipeline.md)";
         const double sigma = std::fmin(s, ZT_SIGMA_MAX_CENTI) / 100.0;
         if (sigma == 0) {
             EXPECT_EQ(k.c[0], 1024);
@@ -121,16 +125,68 @@ TEST(PixelMath, BlurOfFlatImageIsExact) {
         zt_blur_coefs k;
         zt_blur_coefs_from_sigma(s, &k);
         for (uint32_t p : {0u, 1u, 127u, 255u}) {
-            uint32_t col[ZT_BLUR_TAPS], row[ZT_BLUR_TAPS];
+            int16_t col[ZT_BLUR_TAPS], row[ZT_BLUR_TAPS];
             for (auto& v : col)
-                v = p;
-            const uint32_t vsum = zt_blur_tap7(col, &k);
+                v = zt_blur_pixel(static_cast<uint8_t>(p));
+            const int16_t vertical = zt_blur_tap7(col, &k);
             for (auto& v : row)
-                v = vsum;
-            const uint32_t b = zt_blur_finish(zt_blur_tap7(row, &k));
+                v = vertical;
+            const uint16_t b = zt_blur_finish(zt_blur_tap7(row, &k));
             EXPECT_EQ(b, p << ZT_BLUR_FRAC_BITS);
             EXPECT_EQ(zt_blur_to_u8(b), p);
         }
+    }
+}
+
+// Every window of the values where a pass is nearest its limits (the floors can
+// only push a result down, and only when the centre is small): the passes stay
+// in range, and each is within 3 units (3/64 gray level) of the exact weighted sum.
+TEST(PixelMath, BlurPassesStayInRangeAndNearExact) {
+    const int16_t edge[] = {0, 1, 2, 3, 16317, 16318, 16319, 16320};
+    constexpr int kValues = sizeof(edge) / sizeof(edge[0]);
+    for (uint32_t s : {0u, 50u, 80u, 120u, 200u}) {
+        zt_blur_coefs k;
+        zt_blur_coefs_from_sigma(s, &k);
+        int lowest = 1 << 20, highest = -(1 << 20);
+        double worst = 0;
+        int index[ZT_BLUR_TAPS] = {};
+        for (long n = 0;; ++n) {
+            int16_t t[ZT_BLUR_TAPS];
+            double exact = 0;
+            for (int i = 0; i < ZT_BLUR_TAPS; ++i) {
+                t[i] = edge[index[i]];
+                exact += k.c[i < 3 ? 3 - i : i - 3] * double(t[i]) / 1024.0;
+            }
+            const int16_t v = zt_blur_tap7(t, &k);
+            lowest = std::min<int>(lowest, v);
+            highest = std::max<int>(highest, v);
+            worst = std::fmax(worst, std::fabs(v - exact));
+            const uint16_t b = zt_blur_finish(v);
+            ASSERT_LE(b, ZT_BLUR_MAX);
+            int i = 0;
+            while (i < ZT_BLUR_TAPS && ++index[i] == kValues)
+                index[i++] = 0;
+            if (i == ZT_BLUR_TAPS)
+                break;
+        }
+        std::printf("sigma %.2f: pass results %d..%d, worst %.3f units from exact\n", s / 100.0,
+                    lowest, highest, worst);
+        EXPECT_GE(lowest, -2);  // the most zt_blur_finish absorbs
+        EXPECT_LE(highest, 16320);
+        EXPECT_LT(worst, 3.0);
+    }
+    // On pixels (the vertical pass) the result never goes below zero.
+    for (uint32_t s : {0u, 80u, 200u}) {
+        zt_blur_coefs k;
+        zt_blur_coefs_from_sigma(s, &k);
+        for (int centre = 0; centre < 256; ++centre)
+            for (int side : {0, 255}) {
+                int16_t t[ZT_BLUR_TAPS];
+                for (int i = 0; i < ZT_BLUR_TAPS; ++i)
+                    t[i] = zt_blur_pixel(static_cast<uint8_t>(i == 3 ? centre : side));
+                EXPECT_GE(zt_blur_tap7(t, &k), 0);
+                EXPECT_LE(zt_blur_tap7(t, &k), 16320);
+            }
     }
 }
 

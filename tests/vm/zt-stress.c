@@ -66,29 +66,29 @@ static void ref_planes(const uint8_t *src, int w, int h, unsigned sigma,
 		       uint8_t *blur, uint16_t *mag, uint16_t *theta)
 {
 	struct zt_blur_coefs k;
-	uint32_t *v = malloc(sizeof(*v) * w * h);
+	int16_t *v = malloc(sizeof(*v) * w * h);
 	uint16_t *b = malloc(sizeof(*b) * w * h);
-	uint32_t t[ZT_BLUR_TAPS];
+	int16_t t[ZT_BLUR_TAPS];
 	int x, y, i;
 
 	zt_blur_coefs_from_sigma(sigma, &k);
 	for (y = 0; y < h; y++)
 		for (x = 0; x < w; x++) {
 			for (i = 0; i < ZT_BLUR_TAPS; i++)
-				t[i] = src[zt_clamp_coord(y - 3 + i, h) * w + x];
+				t[i] = zt_blur_pixel(src[zt_clamp_coord(y - 3 + i, h) * w + x]);
 			v[y * w + x] = zt_blur_tap7(t, &k);
 		}
 	for (y = 0; y < h; y++)
 		for (x = 0; x < w; x++) {
 			for (i = 0; i < ZT_BLUR_TAPS; i++)
 				t[i] = v[y * w + zt_clamp_coord(x - 3 + i, w)];
-			b[y * w + x] = (uint16_t)zt_blur_finish(zt_blur_tap7(t, &k));
+			b[y * w + x] = zt_blur_finish(zt_blur_tap7(t, &k));
 		}
 	for (y = 0; y < h; y++)
 		for (x = 0; x < w; x++) {
-			int32_t gx = zt_gradient(b[y * w + zt_clamp_coord(x + 1, w)],
+			int16_t gx = zt_gradient(b[y * w + zt_clamp_coord(x + 1, w)],
 						 b[y * w + zt_clamp_coord(x - 1, w)]);
-			int32_t gy = zt_gradient(b[zt_clamp_coord(y + 1, h) * w + x],
+			int16_t gy = zt_gradient(b[zt_clamp_coord(y + 1, h) * w + x],
 						 b[zt_clamp_coord(y - 1, h) * w + x]);
 
 			blur[y * w + x] = zt_blur_to_u8(b[y * w + x]);

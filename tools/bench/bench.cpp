@@ -42,15 +42,23 @@ std::vector<Timing> compare(const std::vector<Candidate>& candidates, int rounds
     using clock = std::chrono::steady_clock;
     const std::size_t n = candidates.size();
     std::vector<std::vector<double>> samples(n);
-    for (const auto& c : candidates)
-        c.run();  // warm-up: first-touch allocation, caches
+    std::vector<int> batch(n, 1);
+    for (std::size_t i = 0; i < n; ++i) {
+        candidates[i].run();  // warm-up: first-touch allocation, caches
+        const auto t0 = clock::now();
+        candidates[i].run();  // sizes the batch
+        const double once = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+        batch[i] = std::clamp(static_cast<int>(kBatchMs / std::max(once, 1e-6)), 1, 1000);
+    }
     for (int r = 0; r < rounds; ++r) {
         for (std::size_t k = 0; k < n; ++k) {
             const std::size_t i = (k + static_cast<std::size_t>(r)) % n;
             const auto t0 = clock::now();
-            candidates[i].run();
+            for (int b = 0; b < batch[i]; ++b)
+                candidates[i].run();
             const auto t1 = clock::now();
-            samples[i].push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+            samples[i].push_back(std::chrono::duration<double, std::milli>(t1 - t0).count() /
+                                 batch[i]);
         }
     }
     std::vector<Timing> out(n);

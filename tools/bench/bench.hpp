@@ -40,7 +40,13 @@ struct Candidate {
 };
 
 // Runs one warm-up call of each candidate, then `rounds` rounds in which every
-// candidate runs once, in rotating order. Returns one Timing per candidate.
+// candidate runs, in rotating order, a back-to-back batch of calls lasting about
+// kBatchMs (one call if it alone is longer). Each sample is the mean call time of
+// one batch: a candidate is timed in its steady state, as frames follow each
+// other in a camera pipeline, not right after another candidate evicted its
+// cache lines. Interleaving the rounds keeps machine-load swings common to all.
+// Returns one Timing per candidate.
+constexpr double kBatchMs = 2.0;
 std::vector<Timing> compare(const std::vector<Candidate>& candidates, int rounds);
 
 // A table of rows with named numeric columns, plus ratios and notes.

@@ -1,14 +1,15 @@
 // The optimized CPU backend. Same arithmetic as the reference, through the same
 // header, arranged for the compiler's vectorizer:
-//   1. vertical 7-tap pass over one line of pixels -> Q8.10 sums (u32 lanes),
+//   1. vertical 7-tap pass over one line of pixels -> Q8.6 values (16-bit lanes),
 //      with the line padded by three replicated columns on each side;
-//   2. horizontal 7-tap pass over those sums -> one line of B (Q8.4), padded by
+//   2. horizontal 7-tap pass over those -> one line of B (Q8.4), padded by
 //      one replicated column on each side, kept in a ring of three lines;
 //   3. per output line: central differences of the three B lines, then
-//      magnitude and theta (one CORDIC for both) and the 8-bit blurred plane.
-// The pixel header's functions are branch-free, so each loop becomes SIMD code
-// (SSE2, AVX2 or AVX-512 through target_clones on x86-64, NEON on ARM). tests/planes checks
-// with -fopt-info-vec that they do, and that the result equals the reference.
+//      magnitude and theta (one datapath for both) and the 8-bit blurred plane.
+// The pixel header's functions are branch-free and 16 bits wide, so each loop
+// becomes SIMD code with 16-bit lanes (SSE2, AVX2 or AVX-512 through
+// target_clones on x86-64, NEON on ARM). tests/planes checks with -fopt-info-vec
+// that they do, and that the result equals the reference.
 #include <algorithm>
 
 #include <zynqtag/cpu_planes.hpp>
@@ -25,9 +26,9 @@ namespace {
 constexpr int kPadV = ZT_BLUR_RADIUS;  // columns of padding around a line of sums
 constexpr int kPadB = 1;               // columns of padding around a line of B
 
-// 1. vs[x] = sum over the 7 rows of c * pixel, for x in [0, w).
+// 1. vs[x] = the 7 rows of column x blurred vertically, for x in [0, w).
 ZT_SIMD_CLONES void vertical_pass(const uint8_t* const rows[ZT_BLUR_TAPS], int w,
-                                  const zt_blur_coefs& k, uint32_t* __restrict vs) {
+                                  const zt_blur_coefs& k, int16_t* __restrict vs) {
     const uint8_t* __restrict r0 = rows[0];
     const uint8_t* __restrict r1 = rows[1];
     const uint8_t* __restrict r2 = rows[2];
@@ -37,40 +38,62 @@ ZT_SIMD_CLONES void vertical_pass(const uint8_t* const rows[ZT_BLUR_TAPS], int w
     const uint8_t* __restrict r6 = rows[6];
     const zt_blur_coefs kk = k;
     for (int x = 0; x < w; ++x) {  // ZT_VECTORIZE
-        const uint32_t t[ZT_BLUR_TAPS] = {r0[x], r1[x], r2[x], r3[x], r4[x], r5[x], r6[x]};
+        const int16_t t[ZT_BLUR_TAPS] = {
+            zt_blur_pixel(r0[x]), zt_blur_pixel(r1[x]), zt_blur_pixel(r2[x]), zt_blur_pixel(r3[x]),
+            zt_blur_pixel(r4[x]), zt_blur_pixel(r5[x]), zt_blur_pixel(r6[x])};
         vs[x] = zt_blur_tap7(t, &kk);
     }
 }
 
-// 2. b[x] = B at column x, from the padded sums (vs[-3 .. w+2] valid).
-ZT_SIMD_CLONES void horizontal_pass(const uint32_t* __restrict vs, int w, const zt_blur_coefs& k,
+// 2. b[x] = B at column x, from the padded vertical line (vs[-3 .. w+2] valid).
+ZT_SIMD_CLONES void horizontal_pass(const int16_t* __restrict vs, int w, const zt_blur_coefs& k,
                                     uint16_t* __restrict b) {
     const zt_blur_coefs kk = k;
     for (int x = 0; x < w; ++x)  // ZT_VECTORIZE
-        b[x] = static_cast<uint16_t>(zt_blur_finish(zt_blur_tap7(vs + x - kPadV, &kk)));
+        b[x] = zt_blur_finish(zt_blur_tap7(vs + x - kPadV, &kk));
 }
 
-// 3. The planes of one line from the B lines above, at and below it
-// (each valid on [-1, w]).
-ZT_SIMD_CLONES void magnitude_line(const uint16_t* __restrict up, const uint16_t* __restrict mid,
-                                   const uint16_t* __restrict down, int w,
-                                   uint16_t* __restrict mag) {
-    for (int x = 0; x < w; ++x)  // ZT_VECTORIZE
-        mag[x] = zt_magnitude(zt_gradient(mid[x + 1], mid[x - 1]), zt_gradient(down[x], up[x]));
+// 3. The planes of one line from the B lines above, at and below it (each
+// valid on [-1, w]), through zt_polar's three stages, each a loop over the line:
+// one pixel's stages depend on each other, so the core overlaps many pixels of
+// a short loop better than a few pixels of one long one (1.6x on AVX-512).
+ZT_SIMD_CLONES void polar_fold_line(const uint16_t* __restrict up, const uint16_t* __restrict mid,
+                                    const uint16_t* __restrict down, int w,
+                                    CpuPlanes::PolarLines& p) {
+    uint16_t* __restrict num = p.num.data();
+    uint16_t* __restrict den = p.den.data();
+    uint16_t* __restrict scale = p.scale.data();
+    uint16_t* __restrict base = p.base.data();
+    uint16_t* __restrict flip = p.flip.data();
+    for (int x = 0; x < w; ++x) {  // ZT_VECTORIZE
+        const zt_polar_state f =
+            zt_polar_fold(zt_gradient(mid[x + 1], mid[x - 1]), zt_gradient(down[x], up[x]));
+        num[x] = f.num;
+        den[x] = f.den;
+        scale[x] = f.scale;
+        base[x] = f.base;
+        flip[x] = f.flip;
+    }
 }
 
-ZT_SIMD_CLONES void theta_line(const uint16_t* __restrict up, const uint16_t* __restrict mid,
-                               const uint16_t* __restrict down, int w, uint16_t* __restrict theta) {
+ZT_SIMD_CLONES void polar_ratio_line(int w, CpuPlanes::PolarLines& p) {
+    const uint16_t* __restrict num = p.num.data();
+    const uint16_t* __restrict den = p.den.data();
+    uint16_t* __restrict t = p.t.data();
     for (int x = 0; x < w; ++x)  // ZT_VECTORIZE
-        theta[x] = zt_theta(zt_gradient(mid[x + 1], mid[x - 1]), zt_gradient(down[x], up[x]));
+        t[x] = zt_polar_ratio(num[x], den[x]);
 }
 
-ZT_SIMD_CLONES void polar_line(const uint16_t* __restrict up, const uint16_t* __restrict mid,
-                               const uint16_t* __restrict down, int w, uint16_t* __restrict mag,
-                               uint16_t* __restrict theta) {
-    for (int x = 0; x < w; ++x)  // ZT_VECTORIZE
-        zt_polar(zt_gradient(mid[x + 1], mid[x - 1]), zt_gradient(down[x], up[x]), &mag[x],
-                 &theta[x]);
+ZT_SIMD_CLONES void polar_finish_line(int w, const CpuPlanes::PolarLines& p,
+                                      uint16_t* __restrict mag, uint16_t* __restrict theta) {
+    const uint16_t* __restrict t = p.t.data();
+    const uint16_t* __restrict scale = p.scale.data();
+    const uint16_t* __restrict base = p.base.data();
+    const uint16_t* __restrict flip = p.flip.data();
+    for (int x = 0; x < w; ++x) {  // ZT_VECTORIZE
+        const zt_polar_state f = {0, 0, scale[x], base[x], flip[x]};
+        zt_polar_finish(t[x], &f, &mag[x], &theta[x]);
+    }
 }
 
 ZT_SIMD_CLONES void blur_line(const uint16_t* __restrict mid, int w, uint8_t* __restrict blur) {
@@ -79,6 +102,12 @@ ZT_SIMD_CLONES void blur_line(const uint16_t* __restrict mid, int w, uint8_t* __
 }
 
 }  // namespace
+
+void CpuPlanes::PolarLines::resize(std::size_t w) {
+    for (auto* line : {&num, &den, &scale, &base, &flip, &t, &unused})
+        if (line->size() < w)
+            line->resize(w);
+}
 
 void CpuPlanes::compute(const GrayView& in, const zt_blur_coefs& k, const PlanesOut& out) {
     check_planes_args(in, out);
@@ -94,7 +123,8 @@ void CpuPlanes::compute_rows(const GrayView& in, const zt_blur_coefs& k, const P
         vsum_.resize(vs_len);
     if (blur_.size() < 3 * b_len)
         blur_.resize(3 * b_len);
-    uint32_t* vs = vsum_.data() + kPadV;
+    polar_.resize(static_cast<std::size_t>(w));
+    int16_t* vs = vsum_.data() + kPadV;
     uint16_t* ring = blur_.data();
     int ring_row[3] = {-1, -1, -1};  // which clamped B line each slot holds
 
@@ -125,13 +155,13 @@ void CpuPlanes::compute_rows(const GrayView& in, const zt_blur_coefs& k, const P
         const uint16_t* up = b_line(y - 1);
         const uint16_t* mid = b_line(y);
         const uint16_t* down = b_line(y + 1);
-        // one CORDIC gives both planes; alone, each costs the same
-        if (!out.mag.empty() && !out.theta.empty())
-            polar_line(up, mid, down, w, out.mag.row(y), out.theta.row(y));
-        else if (!out.mag.empty())
-            magnitude_line(up, mid, down, w, out.mag.row(y));
-        else if (!out.theta.empty())
-            theta_line(up, mid, down, w, out.theta.row(y));
+        // one datapath gives both planes; a plane not asked for goes to scratch
+        if (!out.mag.empty() || !out.theta.empty()) {
+            polar_fold_line(up, mid, down, w, polar_);
+            polar_ratio_line(w, polar_);
+            polar_finish_line(w, polar_, out.mag.empty() ? polar_.unused.data() : out.mag.row(y),
+                              out.theta.empty() ? polar_.unused.data() : out.theta.row(y));
+        }
         if (!out.blur.empty())
             blur_line(mid, w, out.blur.row(y));
     }

@@ -10,22 +10,22 @@ namespace zt {
 void planes_reference(const GrayView& in, const zt_blur_coefs& k, const PlanesOut& out) {
     check_planes_args(in, out);
     const int w = in.width, h = in.height;
-    auto pixel = [&](int x, int y) -> uint32_t {
-        return in.at(zt_clamp_coord(x, w), zt_clamp_coord(y, h));
+    auto pixel = [&](int x, int y) -> int16_t {
+        return zt_blur_pixel(in.at(zt_clamp_coord(x, w), zt_clamp_coord(y, h)));
     };
 
-    // B, the blurred image in Q8.4: vertical pass, then horizontal, no rounding between.
-    std::vector<uint32_t> blurred(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
-    auto b_at = [&](int x, int y) -> uint32_t {
+    // B, the blurred image in Q8.4: a vertical pass, then a horizontal one, in Q8.6.
+    std::vector<uint16_t> blurred(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+    auto b_at = [&](int x, int y) -> uint16_t {
         return blurred[static_cast<std::size_t>(zt_clamp_coord(y, h)) *
                            static_cast<std::size_t>(w) +
                        static_cast<std::size_t>(zt_clamp_coord(x, w))];
     };
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
-            uint32_t vertical[ZT_BLUR_TAPS];
+            int16_t vertical[ZT_BLUR_TAPS];
             for (int i = 0; i < ZT_BLUR_TAPS; ++i) {
-                uint32_t column[ZT_BLUR_TAPS];
+                int16_t column[ZT_BLUR_TAPS];
                 for (int j = 0; j < ZT_BLUR_TAPS; ++j)
                     column[j] = pixel(x + i - ZT_BLUR_RADIUS, y + j - ZT_BLUR_RADIUS);
                 vertical[i] = zt_blur_tap7(column, &k);
@@ -38,8 +38,8 @@ void planes_reference(const GrayView& in, const zt_blur_coefs& k, const PlanesOu
     // Gradient by central differences on B (border replicated), then the planes.
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
-            const int32_t gx = zt_gradient(b_at(x + 1, y), b_at(x - 1, y));
-            const int32_t gy = zt_gradient(b_at(x, y + 1), b_at(x, y - 1));
+            const int16_t gx = zt_gradient(b_at(x + 1, y), b_at(x - 1, y));
+            const int16_t gy = zt_gradient(b_at(x, y + 1), b_at(x, y - 1));
             if (!out.blur.empty())
                 out.blur.at(x, y) = zt_blur_to_u8(b_at(x, y));
             if (!out.mag.empty())
