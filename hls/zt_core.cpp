@@ -358,9 +358,9 @@ GRAD:
 }
 
 // Magnitude and theta from one datapath (zt_polar: octant fold, a leading-zero
-// normalisation, a Newton reciprocal and two short polynomials: 16 multiplies
-// of 16 x 16 bits, each one DSP48 slice), pipelined at one pixel per clock;
-// no division, no tables.
+// normalisation, a Newton reciprocal and two short polynomials: 15 multiplies
+// of 16 x 16 bits, each one DSP48 slice, 16-bit adds), pipelined at one pixel
+// per clock; no division, no tables.
 void polar_stage(hls::stream<zt_grad_t>& in, uint32_t pixels, hls::stream<uint16_t>& mag_out,
                  hls::stream<uint16_t>& theta_out) {
 POLAR:

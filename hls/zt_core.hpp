@@ -45,15 +45,20 @@ inline uint32_t zt_core_line_bytes(uint32_t width, uint32_t bytes_per_value) {
 //  - width and height within ZT_MIN..ZT_MAX (the line buffers' size);
 //  - every stride a multiple of 8 bytes; the source stride and the stride of
 //    each enabled plane hold a line rounded up to beats;
-//  - the coefficients in Q0.10 with unit gain, c0 + 2 (c1 + c2 + c3) == 1024,
-//    the domain in which the 18-bit vertical sums and 12-bit blurred values of
-//    the datapath are exact (zt_blur_coefs_from_sigma always gives such a set).
+//  - a coefficient set the datapath is defined for (zt_blur_coefs_valid: unit
+//    gain, c0 + 2 (c1 + c2 + c3) == 1024, and a centre tap of at least
+//    ZT_COEF_CENTRE_MIN), which keeps the 14-bit pass values and 12-bit blurred
+//    values in range and every side tap's c_i << 6 within 16 bits
+//    (zt_blur_coefs_from_sigma always gives such a set).
 // Plane-enable bits above ZT_REG_PLANES_ALL are ignored.
 inline bool zt_core_args_valid(uint32_t width, uint32_t height, uint32_t src_stride,
                                uint32_t blur_stride, uint32_t mag_stride, uint32_t theta_stride,
                                uint32_t coef01, uint32_t coef23, uint32_t planes) {
-    const uint32_t c0 = coef01 & ZT_REG_COEF_LO_MASK, c1 = coef01 >> ZT_REG_COEF_HI_SHIFT;
-    const uint32_t c2 = coef23 & ZT_REG_COEF_LO_MASK, c3 = coef23 >> ZT_REG_COEF_HI_SHIFT;
+    zt_blur_coefs k;
+    k.c[0] = static_cast<uint16_t>(coef01 & ZT_REG_COEF_LO_MASK);
+    k.c[1] = static_cast<uint16_t>(coef01 >> ZT_REG_COEF_HI_SHIFT);
+    k.c[2] = static_cast<uint16_t>(coef23 & ZT_REG_COEF_LO_MASK);
+    k.c[3] = static_cast<uint16_t>(coef23 >> ZT_REG_COEF_HI_SHIFT);
     const uint32_t align = ZT_HLS_BEAT_BYTES - 1;
     bool ok = width >= ZT_HLS_MIN_WIDTH && width <= ZT_HLS_MAX_WIDTH &&
               height >= ZT_HLS_MIN_HEIGHT && height <= ZT_HLS_MAX_HEIGHT;
@@ -64,5 +69,5 @@ inline bool zt_core_args_valid(uint32_t width, uint32_t height, uint32_t src_str
         ok = ok && (mag_stride & align) == 0 && mag_stride >= zt_core_line_bytes(width, 2);
     if (planes & ZT_REG_PLANES_THETA)
         ok = ok && (theta_stride & align) == 0 && theta_stride >= zt_core_line_bytes(width, 2);
-    return ok && c0 + 2 * (c1 + c2 + c3) == ZT_COEF_ONE;
+    return ok && zt_blur_coefs_valid(&k);
 }

@@ -193,8 +193,8 @@ static void *zt_model_map(struct zt_model *m, u32 addr, size_t size)
 /*
  * The core's acceptance rule (zt_core_args_valid() of hls/zt_core.hpp):
  * sizes within the line buffers, the source stride and each enabled
- * plane's stride a multiple of 8 holding a line rounded up to beats, unit
- * gain coefficients. Plane bits above ZT_REG_PLANES_ALL are ignored.
+ * plane's stride a multiple of 8 holding a line rounded up to beats, a
+ * coefficient set pixel.h accepts. Plane bits above ZT_REG_PLANES_ALL are ignored.
  */
 static bool zt_model_stride_ok(u32 stride, u32 width, u32 bpp)
 {
@@ -204,7 +204,6 @@ static bool zt_model_stride_ok(u32 stride, u32 width, u32 bpp)
 
 static bool zt_model_job_valid(const struct zt_job *job)
 {
-	const u16 *c = job->coefs.c;
 	u32 w = job->width;
 
 	if (w < ZT_MIN_WIDTH || w > ZT_MAX_WIDTH ||
@@ -221,7 +220,7 @@ static bool zt_model_job_valid(const struct zt_job *job)
 	if ((job->planes & ZT_REG_PLANES_THETA) &&
 	    !zt_model_stride_ok(job->theta_stride, w, 2))
 		return false;
-	return c[0] + 2 * (c[1] + c[2] + c[3]) == ZT_COEF_ONE;
+	return zt_blur_coefs_valid(&job->coefs);
 }
 
 /*

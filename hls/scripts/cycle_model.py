@@ -6,9 +6,11 @@ runs one loop iteration per clock (II=1) when its input FIFO has an element
 (for iterations that read) and its output FIFO has room (for iterations that
 write); outputs appear after a fixed pipeline latency. The reader is taken to
 be ahead (its bursts are absorbed by the beat FIFO); the consumers after the
-gradient (CORDIC, packers, writers) are taken to keep up (they need 1, 1/8 and
-1/4 beats per pixel of the 64-bit port). Their pipeline fill and the DDR
-latencies are added as a fixed tail by docs/hls.md, not modelled here.
+gradient (polar stage, packers, writers) are taken to keep up (they need 1, 1/8
+and 1/4 beats per pixel of the 64-bit port). Their pipeline fill (the polar
+stage's ~47 cycles, an estimate, the longest) and the DDR latencies are added
+as a fixed tail by docs/hls.md, not modelled here: a pipeline stalls as a whole
+when its output FIFO is full, so its latency adds to the fill, not to II=1.
 
   blur_vertical    (H + 3) x W      reads the first H lines, writes from line 3
   blur_horizontal  H x (W + 3)      reads the first W columns, writes from column 3

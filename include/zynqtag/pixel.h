@@ -58,24 +58,28 @@
 #define ZT_MAG_MAX 5770u
 #define ZT_THETA_ONE_TURN 65536u
 
-/* Fixed-trip loops of the per-pixel functions are unrolled completely: in the
- * FPGA they become pipeline stages, on CPUs the vectorizer needs straight
- * code. HLS pragmas go first in the loop body, the GCC one before the loop.
+/* c[0] is the centre tap; the passes use only c[1..3] (c[0] is implied by
+ * the unit gain). See zt_blur_coefs_valid for the sets they accept.
  */
-#if defined(__SYNTHESIS__)
-#define ZT_UNROLL_LOOP
-#define ZT_UNROLL_BODY _Pragma("HLS UNROLL")
-#elif defined(__GNUC__)
-#define ZT_UNROLL_LOOP _Pragma("GCC unroll 32")
-#define ZT_UNROLL_BODY
-#else
-#define ZT_UNROLL_LOOP
-#define ZT_UNROLL_BODY
-#endif
-
 struct zt_blur_coefs {
-	uint16_t c[ZT_BLUR_RADIUS + 1]; /* Q0.10, c[0] is the centre tap */
+	uint16_t c[ZT_BLUR_RADIUS + 1]; /* Q0.10 */
 };
+
+/* The smallest centre tap of a valid set. It keeps each side tap below 512
+ * (so c_i << 6 fits int16 in zt_blur_tap7) and the vertical pass non-negative
+ * (docs/pixel-pipeline.md); zt_blur_coefs_from_sigma never gives less than 222.
+ */
+#define ZT_COEF_CENTRE_MIN 64
+
+/* Nonzero for a set the datapath is defined for: unit gain and a centre tap
+ * of at least ZT_COEF_CENTRE_MIN. The FPGA core, like its model, refuses a
+ * frame with any other set.
+ */
+static inline int zt_blur_coefs_valid(const struct zt_blur_coefs *k)
+{
+	return k->c[0] >= ZT_COEF_CENTRE_MIN &&
+	       k->c[0] + 2u * ((uint32_t)k->c[1] + k->c[2] + k->c[3]) == ZT_COEF_ONE;
+}
 
 /* ------------------------------------------------------------------ */
 /* Coefficient set-up (once per sigma, not per pixel)                  */
@@ -172,9 +176,9 @@ static inline int16_t zt_blur_pixel(uint8_t p)
  *     t3 + sum_i floor(c_i * (t[3-i] + t[3+i] - 2 t3) / 1024),
  * which equals the weighted sum before the floors (c0 = 1024 - 2 sum c_i) but
  * keeps every term in 16 bits: the differences are within +-32640, c_i << 6 <
- * 2^15, and a flat input (all differences 0) passes through exactly. The
- * result stays in 0..16320 for any input in that range (each floor loses less
- * than one unit; see docs/pixel-pipeline.md for the bound).
+ * 2^15, and a flat input (all differences 0) passes through exactly. Each
+ * floor loses less than one unit, so on inputs in 0..16320 the result is in
+ * -2..16320, and in 0..16320 on pixels (docs/pixel-pipeline.md has the bound).
  */
 static inline int16_t zt_blur_tap7(const int16_t t[ZT_BLUR_TAPS],
 				   const struct zt_blur_coefs *k)

@@ -7,7 +7,7 @@
 // by libapriltag detecting its tags; random images, border-hostile patterns, odd
 // sizes, the smallest (16x16) and largest (2048x2048) frame, non-trivial
 // strides, every combination of plane-enable bits, several blur sigmas and
-// arbitrary unit-gain coefficient sets, and invalid arguments the core must
+// arbitrary valid coefficient sets, and invalid arguments the core must
 // refuse without touching memory.
 //
 // Memory checks around every output plane (filled with a canary first):
@@ -680,14 +680,18 @@ std::vector<Case> all_cases(const TagBitmaps& tags) {
             }
         }
     }
-    // Arbitrary unit-gain coefficient sets (not from a sigma), incl. one-sided ones.
+    // Arbitrary valid coefficient sets (not from a sigma), incl. one-sided ones
+    // and the boundary set with the smallest centre tap (64, 480, 0, 0).
     {
         Rng rng(5);
         for (int i = 0; i < 6; ++i) {
             zt_blur_coefs k{};
-            uint32_t left = 512;
+            uint32_t left = (ZT_COEF_ONE - ZT_COEF_CENTRE_MIN) / 2;
             for (int t = 1; t <= 3; ++t) {
-                k.c[t] = static_cast<uint16_t>(i == 5 && t < 3 ? 0 : rng.below(left + 1));
+                const uint32_t v = i == 4   ? (t == 1 ? left : 0)
+                                   : i == 5 ? (t < 3 ? 0 : rng.below(left + 1))
+                                            : rng.below(left + 1);
+                k.c[t] = static_cast<uint16_t>(v);
                 left -= k.c[t];
             }
             k.c[0] = static_cast<uint16_t>(ZT_COEF_ONE - 2 * (k.c[1] + k.c[2] + k.c[3]));
@@ -756,10 +760,18 @@ std::vector<Case> all_cases(const TagBitmaps& tags) {
         refuse("coef gain 1025/1024", 32, 16, 0, 0, 0, 0, all, bad);
         zt_blur_coefs wrap{};
         wrap.c[0] = 0;
-        wrap.c[1] = 0x8000;  // gain far above 1: the 18-bit sums would overflow
+        wrap.c[1] = 0x8000;  // gain far above 1: the 14-bit pass values would overflow
         wrap.c[2] = 0x8000;
         wrap.c[3] = 0x8200;
         refuse("coef huge", 32, 16, 0, 0, 0, 0, all, wrap);
+        // unit gain, but outside the datapath's range (pixel.h, zt_blur_coefs_valid)
+        zt_blur_coefs side512{};
+        side512.c[1] = 512;  // c0 = 0; 512 << 6 would wrap int16
+        refuse("coef side tap 512", 32, 16, 0, 0, 0, 0, all, side512);
+        zt_blur_coefs centre62{};
+        centre62.c[0] = ZT_COEF_CENTRE_MIN - 2;
+        centre62.c[1] = (ZT_COEF_ONE - centre62.c[0]) / 2;
+        refuse("coef centre below minimum", 32, 16, 0, 0, 0, 0, all, centre62);
     }
     // A stride the mag plane does not need while it is disabled: accepted.
     {

@@ -165,6 +165,12 @@ TEST(CpuBackends, BadArgumentsAreRejected) {
     EXPECT_THROW(run({px.data(), 64, 64, 64}, wrong_size), zt::InvalidArgument);
     EXPECT_THROW(zt::blur_coefs_for_sigma(-0.1), zt::InvalidArgument);
     EXPECT_THROW(zt::blur_coefs_for_sigma(2.5), zt::InvalidArgument);
+    // unit gain, but outside the datapath's range: refused, as the core refuses it
+    const zt_blur_coefs side512 = {{0, 512, 0, 0}}, gain = {{513, 255, 1, 0}};
+    for (const zt_blur_coefs& bad : {side512, gain}) {
+        EXPECT_THROW(fast.compute({px.data(), 64, 64, 64}, bad, ok), zt::InvalidArgument);
+        EXPECT_THROW(zt::planes_reference({px.data(), 64, 64, 64}, bad, ok), zt::InvalidArgument);
+    }
     try {
         run({px.data(), 64, 64, 63}, {});
     } catch (const zt::InvalidArgument& e) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <vector>
 
 #include <zynqtag/pixel.h>
 
@@ -92,8 +93,8 @@ TEST(PixelMath, BlurCoefficientsAreANormalisedGaussian) {
         EXPECT_GE(k.c[0], k.c[1]);
         EXPECT_GE(k.c[1], k.c[2]);
         EXPECT_GE(k.c[2], k.c[3]);
-        EXPECT_LT(k.c[1], 512) << "side taps << 6 must fit int16";
-        EXPECT_GT(k.c[0], 48) << "keeps each pass non-negative (docs/pixel-pipeline.md)";
+        EXPECT_TRUE(zt_blur_coefs_valid(&k)) << "sigma " << s;
+        EXPECT_GE(k.c[0], 222) << "sigma " << s;  // as pixel.h and docs/hls.md state
         const double sigma = std::fmin(s, ZT_SIGMA_MAX_CENTI) / 100.0;
         if (sigma == 0) {
             EXPECT_EQ(k.c[0], 1024);
@@ -108,6 +109,17 @@ TEST(PixelMath, BlurCoefficientsAreANormalisedGaussian) {
             EXPECT_NEAR(k.c[i], 1024 * w[i] / sum, 1.0) << "sigma " << sigma << " tap " << i;
         EXPECT_NEAR(k.c[0], 1024 * w[0] / sum, 3.0) << "sigma " << sigma;
     }
+}
+
+TEST(PixelMath, CoefficientSetsOutsideTheDatapathAreInvalid) {
+    zt_blur_coefs k = {{ZT_COEF_CENTRE_MIN - 2, (ZT_COEF_ONE - ZT_COEF_CENTRE_MIN + 2) / 2, 0, 0}};
+    EXPECT_FALSE(zt_blur_coefs_valid(&k));  // centre below the minimum
+    k = {{0, 512, 0, 0}};
+    EXPECT_FALSE(zt_blur_coefs_valid(&k));  // 512 << 6 wraps int16
+    k = {{1024, 1, 0, 0}};
+    EXPECT_FALSE(zt_blur_coefs_valid(&k));  // gain above 1
+    k = {{1024, 0, 0, 0}};
+    EXPECT_TRUE(zt_blur_coefs_valid(&k));  // sigma 0
 }
 
 TEST(PixelMath, DefaultSigmaCoefficients) {
@@ -144,9 +156,21 @@ TEST(PixelMath, BlurOfFlatImageIsExact) {
 TEST(PixelMath, BlurPassesStayInRangeAndNearExact) {
     const int16_t edge[] = {0, 1, 2, 3, 16317, 16318, 16319, 16320};
     constexpr int kValues = sizeof(edge) / sizeof(edge[0]);
+    std::vector<zt_blur_coefs> sets;
     for (uint32_t s : {0u, 50u, 80u, 120u, 200u}) {
         zt_blur_coefs k;
         zt_blur_coefs_from_sigma(s, &k);
+        sets.push_back(k);
+    }
+    // the valid sets with the smallest centre tap, all side weight on one tap
+    for (int tap = 1; tap <= 3; ++tap) {
+        zt_blur_coefs k{};
+        k.c[0] = ZT_COEF_CENTRE_MIN;
+        k.c[tap] = (ZT_COEF_ONE - ZT_COEF_CENTRE_MIN) / 2;
+        ASSERT_TRUE(zt_blur_coefs_valid(&k));
+        sets.push_back(k);
+    }
+    for (const zt_blur_coefs& k : sets) {
         int lowest = 1 << 20, highest = -(1 << 20);
         double worst = 0;
         int index[ZT_BLUR_TAPS] = {};
@@ -169,16 +193,14 @@ TEST(PixelMath, BlurPassesStayInRangeAndNearExact) {
             if (i == ZT_BLUR_TAPS)
                 break;
         }
-        std::printf("sigma %.2f: pass results %d..%d, worst %.3f units from exact\n", s / 100.0,
-                    lowest, highest, worst);
+        std::printf("c = {%u, %u, %u, %u}: pass results %d..%d, worst %.3f units from exact\n",
+                    k.c[0], k.c[1], k.c[2], k.c[3], lowest, highest, worst);
         EXPECT_GE(lowest, -2);  // the most zt_blur_finish absorbs
         EXPECT_LE(highest, 16320);
         EXPECT_LT(worst, 3.0);
     }
     // On pixels (the vertical pass) the result never goes below zero.
-    for (uint32_t s : {0u, 80u, 200u}) {
-        zt_blur_coefs k;
-        zt_blur_coefs_from_sigma(s, &k);
+    for (const zt_blur_coefs& k : sets) {
         for (int centre = 0; centre < 256; ++centre)
             for (int side : {0, 255}) {
                 int16_t t[ZT_BLUR_TAPS];

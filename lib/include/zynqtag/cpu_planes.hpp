@@ -14,6 +14,10 @@ namespace zt {
 // the core use them. Throws InvalidArgument outside 0..2.0.
 zt_blur_coefs blur_coefs_for_sigma(double sigma);
 
+// Throws InvalidArgument unless pixel.h's datapath is defined for the set
+// (zt_blur_coefs_valid), as the FPGA core refuses other sets.
+void check_blur_coefs(const zt_blur_coefs& k);
+
 // Throws InvalidArgument unless the frame and every non-empty output plane
 // have the same size within ZT_MIN..ZT_MAX and strides that hold a line.
 void check_planes_args(const GrayView& in, const PlanesOut& out);

@@ -16,6 +16,15 @@ zt_blur_coefs blur_coefs_for_sigma(double sigma) {
     return k;
 }
 
+void check_blur_coefs(const zt_blur_coefs& k) {
+    if (!zt_blur_coefs_valid(&k))
+        throw InvalidArgument("blur coefficients {" + std::to_string(k.c[0]) + ", " +
+                              std::to_string(k.c[1]) + ", " + std::to_string(k.c[2]) + ", " +
+                              std::to_string(k.c[3]) +
+                              "} are not a valid set (unit gain in Q0.10, centre tap >= " +
+                              std::to_string(ZT_COEF_CENTRE_MIN) + ")");
+}
+
 namespace {
 
 template <class T>

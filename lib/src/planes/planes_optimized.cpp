@@ -111,6 +111,7 @@ void CpuPlanes::PolarLines::resize(std::size_t w) {
 
 void CpuPlanes::compute(const GrayView& in, const zt_blur_coefs& k, const PlanesOut& out) {
     check_planes_args(in, out);
+    check_blur_coefs(k);
     compute_rows(in, k, out, 0, in.height);
 }
 

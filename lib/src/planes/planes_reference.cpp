@@ -9,6 +9,7 @@ namespace zt {
 
 void planes_reference(const GrayView& in, const zt_blur_coefs& k, const PlanesOut& out) {
     check_planes_args(in, out);
+    check_blur_coefs(k);
     const int w = in.width, h = in.height;
     auto pixel = [&](int x, int y) -> int16_t {
         return zt_blur_pixel(in.at(zt_clamp_coord(x, w), zt_clamp_coord(y, h)));
