@@ -143,10 +143,14 @@ static inline void zt_blur_coefs_from_sigma(uint32_t sigma_centi,
 /* 16-bit fixed-point primitives                                       */
 /* ------------------------------------------------------------------ */
 
-/* High half of a 16 x 16 bit product, unsigned and signed. The product is
- * written in 64 bits on purpose: GCC then keeps the 16-bit operand types and
- * vectorizes the multiply as one pmulhuw / pmulhw (vmull + vshrn on NEON);
- * with a 32-bit product it widens chains of these multiplies to 32-bit lanes.
+/* High half of a 16 x 16 bit product, unsigned and signed: one DSP48 slice in
+ * the FPGA, one pmulhuw / pmulhw on x86 (vmull + vmovn on NEON). How they are
+ * written matters to GCC 12's vectorizer, which must see 16-bit operand types:
+ * the unsigned one's result often feeds another product, and with a 32-bit
+ * product GCC drops that result's 16-bit type and widens the next multiply
+ * to 32-bit lanes; a 64-bit product keeps it. The signed one (the blur's; no
+ * product feeds another) is written in 32 bits, since its 64-bit form widens
+ * the short remainder loops. tests/planes/check_lane_width.sh guards both.
  * Vitis HLS and compilers for 32-bit targets size the multiply by its operands.
  */
 static inline uint16_t zt_mulhi_u16(uint16_t a, uint16_t b)
@@ -156,7 +160,7 @@ static inline uint16_t zt_mulhi_u16(uint16_t a, uint16_t b)
 
 static inline int16_t zt_mulhi_s16(int16_t a, int16_t b)
 {
-	return (int16_t)(((int64_t)a * b) >> 16);
+	return (int16_t)(((int32_t)a * b) >> 16);
 }
 
 /* ------------------------------------------------------------------ */

@@ -19,6 +19,13 @@ add_test(NAME planes.optimized_loops_vectorize
           ${PROJECT_SOURCE_DIR}/lib/src/planes/planes_optimized.cpp
           -I${PROJECT_SOURCE_DIR}/include -I${PROJECT_SOURCE_DIR}/lib/include)
 
+# ... in 16-bit lanes throughout: a loop that vectorizes with widened 32-bit
+# lanes runs at half the width (x86-64 AVX2/AVX-512 clones, and NEON below).
+add_test(NAME planes.optimized_lanes_16bit
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_lane_width.sh x86 ${CMAKE_CXX_COMPILER}
+          ${PROJECT_SOURCE_DIR}/lib/src/planes/planes_optimized.cpp
+          -I${PROJECT_SOURCE_DIR}/include -I${PROJECT_SOURCE_DIR}/lib/include)
+
 # The armhf (NEON) build gives the same planes as the host: `make test` cross-builds
 # into build-armhf/ before ctest runs; the binary runs under qemu-arm user mode.
 set(ZT_ARMHF_BIN ${PROJECT_SOURCE_DIR}/build-armhf/bin CACHE PATH "armhf build's bin directory")
@@ -30,6 +37,11 @@ add_test(NAME planes.armhf_matches_host
 find_program(ZT_ARM_CXX arm-linux-gnueabihf-g++ REQUIRED)
 add_test(NAME planes.optimized_loops_vectorize_neon
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_vectorized.sh ${ZT_ARM_CXX}
+          ${PROJECT_SOURCE_DIR}/lib/src/planes/planes_optimized.cpp
+          -mcpu=cortex-a9 -mfpu=neon -mfloat-abi=hard
+          -I${PROJECT_SOURCE_DIR}/include -I${PROJECT_SOURCE_DIR}/lib/include)
+add_test(NAME planes.optimized_lanes_16bit_neon
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_lane_width.sh neon ${ZT_ARM_CXX}
           ${PROJECT_SOURCE_DIR}/lib/src/planes/planes_optimized.cpp
           -mcpu=cortex-a9 -mfpu=neon -mfloat-abi=hard
           -I${PROJECT_SOURCE_DIR}/include -I${PROJECT_SOURCE_DIR}/lib/include)
