@@ -35,14 +35,13 @@ class CpuPlanes {
     void compute_rows(const GrayView& in, const zt_blur_coefs& k, const PlanesOut& out, int y0,
                       int y1);
 
+  private:
     // One line of zt_polar's state between its stages (pixel.h), for the
     // per-stage loops; `unused` takes a plane the caller did not ask for.
     struct PolarLines {
         std::vector<uint16_t> num, den, scale, base, flip, t, unused;
         void resize(std::size_t w);
     };
-
-  private:
     PolarLines polar_;
     std::vector<int16_t> vsum_;   // one line after the vertical pass (Q8.6), with border columns
     std::vector<uint16_t> blur_;  // three lines of Q8.4 blurred values (rolling)

@@ -9,7 +9,8 @@
 // The pixel header's functions are branch-free and 16 bits wide, so each loop
 // becomes SIMD code with 16-bit lanes (SSE2, AVX2 or AVX-512 through
 // target_clones on x86-64, NEON on ARM). tests/planes checks with -fopt-info-vec
-// that they do, and that the result equals the reference.
+// that they do, with check_lane_width.sh that the lanes stay 16 bits wide, and
+// that the result equals the reference.
 #include <algorithm>
 
 #include <zynqtag/cpu_planes.hpp>
@@ -23,7 +24,7 @@
 namespace zt {
 namespace {
 
-constexpr int kPadV = ZT_BLUR_RADIUS;  // columns of padding around a line of sums
+constexpr int kPadV = ZT_BLUR_RADIUS;  // columns of padding around a vertical-pass line
 constexpr int kPadB = 1;               // columns of padding around a line of B
 
 // 1. vs[x] = the 7 rows of column x blurred vertically, for x in [0, w).
@@ -59,12 +60,9 @@ ZT_SIMD_CLONES void horizontal_pass(const int16_t* __restrict vs, int w, const z
 // a short loop better than a few pixels of one long one (1.6x on AVX-512).
 ZT_SIMD_CLONES void polar_fold_line(const uint16_t* __restrict up, const uint16_t* __restrict mid,
                                     const uint16_t* __restrict down, int w,
-                                    CpuPlanes::PolarLines& p) {
-    uint16_t* __restrict num = p.num.data();
-    uint16_t* __restrict den = p.den.data();
-    uint16_t* __restrict scale = p.scale.data();
-    uint16_t* __restrict base = p.base.data();
-    uint16_t* __restrict flip = p.flip.data();
+                                    uint16_t* __restrict num, uint16_t* __restrict den,
+                                    uint16_t* __restrict scale, uint16_t* __restrict base,
+                                    uint16_t* __restrict flip) {
     for (int x = 0; x < w; ++x) {  // ZT_VECTORIZE
         const zt_polar_state f =
             zt_polar_fold(zt_gradient(mid[x + 1], mid[x - 1]), zt_gradient(down[x], up[x]));
@@ -76,20 +74,17 @@ ZT_SIMD_CLONES void polar_fold_line(const uint16_t* __restrict up, const uint16_
     }
 }
 
-ZT_SIMD_CLONES void polar_ratio_line(int w, CpuPlanes::PolarLines& p) {
-    const uint16_t* __restrict num = p.num.data();
-    const uint16_t* __restrict den = p.den.data();
-    uint16_t* __restrict t = p.t.data();
+ZT_SIMD_CLONES void polar_ratio_line(const uint16_t* __restrict num, const uint16_t* __restrict den,
+                                     int w, uint16_t* __restrict t) {
     for (int x = 0; x < w; ++x)  // ZT_VECTORIZE
         t[x] = zt_polar_ratio(num[x], den[x]);
 }
 
-ZT_SIMD_CLONES void polar_finish_line(int w, const CpuPlanes::PolarLines& p,
+ZT_SIMD_CLONES void polar_finish_line(const uint16_t* __restrict t,
+                                      const uint16_t* __restrict scale,
+                                      const uint16_t* __restrict base,
+                                      const uint16_t* __restrict flip, int w,
                                       uint16_t* __restrict mag, uint16_t* __restrict theta) {
-    const uint16_t* __restrict t = p.t.data();
-    const uint16_t* __restrict scale = p.scale.data();
-    const uint16_t* __restrict base = p.base.data();
-    const uint16_t* __restrict flip = p.flip.data();
     for (int x = 0; x < w; ++x) {  // ZT_VECTORIZE
         const zt_polar_state f = {0, 0, scale[x], base[x], flip[x]};
         zt_polar_finish(t[x], &f, &mag[x], &theta[x]);
@@ -158,10 +153,13 @@ void CpuPlanes::compute_rows(const GrayView& in, const zt_blur_coefs& k, const P
         const uint16_t* down = b_line(y + 1);
         // one datapath gives both planes; a plane not asked for goes to scratch
         if (!out.mag.empty() || !out.theta.empty()) {
-            polar_fold_line(up, mid, down, w, polar_);
-            polar_ratio_line(w, polar_);
-            polar_finish_line(w, polar_, out.mag.empty() ? polar_.unused.data() : out.mag.row(y),
-                              out.theta.empty() ? polar_.unused.data() : out.theta.row(y));
+            PolarLines& p = polar_;
+            polar_fold_line(up, mid, down, w, p.num.data(), p.den.data(), p.scale.data(),
+                            p.base.data(), p.flip.data());
+            polar_ratio_line(p.num.data(), p.den.data(), w, p.t.data());
+            polar_finish_line(p.t.data(), p.scale.data(), p.base.data(), p.flip.data(), w,
+                              out.mag.empty() ? p.unused.data() : out.mag.row(y),
+                              out.theta.empty() ? p.unused.data() : out.theta.row(y));
         }
         if (!out.blur.empty())
             blur_line(mid, w, out.blur.row(y));
