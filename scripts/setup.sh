@@ -25,6 +25,8 @@ PACKAGES=(
   # (the amd64 linux-kbuild matching each armhf kernel is added below)
   # HLS: the Tcl flows' dry run (tclsh) in make test; Vitis/Vivado are the user's
   tcl
+  # the HLS cycle model and the pixel constants' derivation (tests/planes)
+  python3
   # device tree: dtc and dt-schema (dt-doc-validate, dt-validate)
   device-tree-compiler dt-schema python3-yaml
 )

@@ -235,13 +235,15 @@ static inline int16_t zt_gradient(uint16_t b_next, uint16_t b_prev)
 #define ZT_RECIP_SEED_B 61681u
 /* atan(t) = t (A1 - u (A3 - u A5)), t in Q0.16, u = t^2 in Q0.17, result in
  * 2^-18 turn: a minimax fit on t in [0, tan(pi/8)], error 3.5e-6 rad.
- * (The coefficients are the fit's, scaled and rounded; docs/pixel-pipeline.md
- * gives the fit and the error budget.)
+ * tests/planes/fit_polar_constants.py derives these constants and checks them.
  */
 #define ZT_ATAN_A1 41719u
 #define ZT_ATAN_A3 6892u
 #define ZT_ATAN_A5 1706u
-/* sqrt(1 + t^2) = H0 + u (H1 - u H2) in Q1.15, fitted on the same range. */
+/* sqrt(1 + t^2) = H0 + u (H1 - u H2) in Q1.15, fitted on the same range (error
+ * 8e-6); each constant one unit off the rounded fit, which minimises the
+ * magnitude's worst error after the truncating products (0.725 LSB, not 0.869).
+ */
 #define ZT_HYPOT_H0 32769u
 #define ZT_HYPOT_H1 8179u
 #define ZT_HYPOT_H2 906u

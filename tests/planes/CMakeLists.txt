@@ -12,6 +12,12 @@ target_compile_options(zt_test_planes PRIVATE -O2)
 include(GoogleTest)
 gtest_discover_tests(zt_test_planes PROPERTIES TIMEOUT 600)
 
+# zt_polar's constants follow from their definitions (minimax fits, scaled).
+find_program(ZT_PYTHON3 python3 REQUIRED)
+add_test(NAME planes.polar_constants_derived
+  COMMAND ${ZT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/fit_polar_constants.py
+          ${PROJECT_SOURCE_DIR}/include/zynqtag/pixel.h)
+
 # The optimized backend is "code the compiler provably vectorizes": compile it
 # with the vectorizer's report and require every marked loop to be vectorized.
 add_test(NAME planes.optimized_loops_vectorize
