@@ -73,16 +73,6 @@ struct zt_grad_t {
 
 const unsigned kLag = ZT_BLUR_RADIUS;  // lines/columns of the 7-tap window's lag
 
-// The Q0.10 coefficients from the COEF01/COEF23 registers.
-zt_blur_coefs unpack_coefs(uint32_t coef01, uint32_t coef23) {
-    zt_blur_coefs k;
-    k.c[0] = static_cast<uint16_t>(coef01 & ZT_REG_COEF_LO_MASK);
-    k.c[1] = static_cast<uint16_t>(coef01 >> ZT_REG_COEF_HI_SHIFT);
-    k.c[2] = static_cast<uint16_t>(coef23 & ZT_REG_COEF_LO_MASK);
-    k.c[3] = static_cast<uint16_t>(coef23 >> ZT_REG_COEF_HI_SHIFT);
-    return k;
-}
-
 // ---------------------------------------------------------------------------
 // Memory side: bursts of 64-bit beats.
 // ---------------------------------------------------------------------------
@@ -223,7 +213,7 @@ void blur_vertical(hls::stream<uint8_t>& in, uint16_t width, uint16_t height, ui
 #pragma HLS BIND_STORAGE variable = lines type = ram_s2p impl = bram
 #pragma HLS DEPENDENCE variable = lines type = inter dependent = false
     ZT_SIM_SCRAMBLE(lines);
-    const zt_blur_coefs k = unpack_coefs(coef01, coef23);
+    const zt_blur_coefs k = zt_core_unpack_coefs(coef01, coef23);
     const uint32_t total = pixels + kLag * width;  // (height + 3) x width
     uint16_t r = 0, x = 0;                         // r: incoming line, output line r - 3
 VBLUR:
@@ -276,7 +266,7 @@ void blur_horizontal(hls::stream<zt_pass_t>& in, uint16_t width, uint16_t height
                      uint32_t coef01, uint32_t coef23, hls::stream<zt_blur_t>& out) {
     int16_t window[ZT_BLUR_TAPS] = {};
 #pragma HLS ARRAY_PARTITION variable = window complete
-    const zt_blur_coefs k = unpack_coefs(coef01, coef23);
+    const zt_blur_coefs k = zt_core_unpack_coefs(coef01, coef23);
     const uint32_t line = uint32_t{width} + kLag;
     const uint32_t total = pixels + kLag * height;  // height x (width + 3)
     uint16_t c = 0;                                 // incoming column, output column c - 3

@@ -41,6 +41,16 @@ inline uint32_t zt_core_line_bytes(uint32_t width, uint32_t bytes_per_value) {
            ZT_HLS_BEAT_BYTES;
 }
 
+// The Q0.10 coefficients from the COEF01/COEF23 registers.
+inline zt_blur_coefs zt_core_unpack_coefs(uint32_t coef01, uint32_t coef23) {
+    zt_blur_coefs k;
+    k.c[0] = static_cast<uint16_t>(coef01 & ZT_REG_COEF_LO_MASK);
+    k.c[1] = static_cast<uint16_t>(coef01 >> ZT_REG_COEF_HI_SHIFT);
+    k.c[2] = static_cast<uint16_t>(coef23 & ZT_REG_COEF_LO_MASK);
+    k.c[3] = static_cast<uint16_t>(coef23 >> ZT_REG_COEF_HI_SHIFT);
+    return k;
+}
+
 // The core's acceptance rule, checked once per frame before anything moves:
 //  - width and height within ZT_MIN..ZT_MAX (the line buffers' size);
 //  - every stride a multiple of 8 bytes; the source stride and the stride of
@@ -54,11 +64,7 @@ inline uint32_t zt_core_line_bytes(uint32_t width, uint32_t bytes_per_value) {
 inline bool zt_core_args_valid(uint32_t width, uint32_t height, uint32_t src_stride,
                                uint32_t blur_stride, uint32_t mag_stride, uint32_t theta_stride,
                                uint32_t coef01, uint32_t coef23, uint32_t planes) {
-    zt_blur_coefs k;
-    k.c[0] = static_cast<uint16_t>(coef01 & ZT_REG_COEF_LO_MASK);
-    k.c[1] = static_cast<uint16_t>(coef01 >> ZT_REG_COEF_HI_SHIFT);
-    k.c[2] = static_cast<uint16_t>(coef23 & ZT_REG_COEF_LO_MASK);
-    k.c[3] = static_cast<uint16_t>(coef23 >> ZT_REG_COEF_HI_SHIFT);
+    const zt_blur_coefs k = zt_core_unpack_coefs(coef01, coef23);
     const uint32_t align = ZT_HLS_BEAT_BYTES - 1;
     bool ok = width >= ZT_HLS_MIN_WIDTH && width <= ZT_HLS_MAX_WIDTH &&
               height >= ZT_HLS_MIN_HEIGHT && height <= ZT_HLS_MAX_HEIGHT;
