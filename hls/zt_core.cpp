@@ -439,13 +439,15 @@ void zt_core_dataflow(uint16_t width, uint16_t height, uint32_t pixels, uint32_t
 // Top function. Every argument is pinned to its offset in include/zynqtag/regs.h
 // (checked by tests/hls/regmap_check.cpp); pointers are 32-bit (run_hls.tcl sets
 // config_interface -m_axi_addr64=false), so each argument takes one 8-byte slot.
+// `ident` and `version` are output scalars on s_axilite (no m_axi): each is a
+// read-only data register with its ap_vld control register 4 bytes above.
 // Four m_axi bundles, one per plane: in a DATAFLOW region each adapter belongs
 // to one process, and each writer keeps its own bursts in flight; the block
 // design merges them onto S_AXI_HP0 with one AXI SmartConnect.
 void zt_core(uint32_t width, uint32_t height, uint32_t src_stride, uint32_t blur_stride,
              uint32_t mag_stride, uint32_t theta_stride, uint32_t coef01, uint32_t coef23,
              uint32_t planes, const zt_beat_t* src, zt_beat_t* blur, zt_beat_t* mag,
-             zt_beat_t* theta) {
+             zt_beat_t* theta, uint32_t* ident, uint32_t* version) {
 #pragma HLS INTERFACE mode = ap_ctrl_hs port = return
 #pragma HLS INTERFACE mode = s_axilite port = return bundle = control
 #pragma HLS INTERFACE mode = s_axilite port = width bundle = control offset = 0x10
@@ -461,6 +463,8 @@ void zt_core(uint32_t width, uint32_t height, uint32_t src_stride, uint32_t blur
 #pragma HLS INTERFACE mode = s_axilite port = blur bundle = control offset = 0x60
 #pragma HLS INTERFACE mode = s_axilite port = mag bundle = control offset = 0x68
 #pragma HLS INTERFACE mode = s_axilite port = theta bundle = control offset = 0x70
+#pragma HLS INTERFACE mode = s_axilite port = ident bundle = control offset = 0x78
+#pragma HLS INTERFACE mode = s_axilite port = version bundle = control offset = 0x80
     // clang-format off
 #pragma HLS INTERFACE mode = m_axi port = src bundle = gmem_src offset = slave depth = 65536 \
     max_read_burst_length = 16 num_read_outstanding = 8 \
@@ -476,6 +480,10 @@ void zt_core(uint32_t width, uint32_t height, uint32_t src_stride, uint32_t blur
     max_read_burst_length = 2 num_read_outstanding = 1
     // clang-format on
 
+    // Identification, written by every run before anything else (regs.h: the
+    // registers read 0 after a reset until the first run).
+    *ident = ZT_IDENT_VALUE;
+    *version = ZT_VERSION_VALUE;
     if (!zt_core_args_valid(width, height, src_stride, blur_stride, mag_stride, theta_stride,
                             coef01, coef23, planes))
         return;

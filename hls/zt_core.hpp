@@ -29,10 +29,12 @@ typedef ap_uint<64> zt_beat_t;
 
 // A frame is processed only if its arguments are valid (see zt_core_args_valid);
 // otherwise the core touches no memory and signals ap_done at once.
+// Every run, valid or refused, first writes ZT_IDENT_VALUE to *ident and
+// ZT_VERSION_VALUE to *version (the read-only IDENT and VERSION registers).
 void zt_core(uint32_t width, uint32_t height, uint32_t src_stride, uint32_t blur_stride,
              uint32_t mag_stride, uint32_t theta_stride, uint32_t coef01, uint32_t coef23,
              uint32_t planes, const zt_beat_t* src, zt_beat_t* blur, zt_beat_t* mag,
-             zt_beat_t* theta);
+             zt_beat_t* theta, uint32_t* ident, uint32_t* version);
 
 // Bytes that one line of `width` values of `bytes_per_value` occupies in memory:
 // the core writes whole beats, so a line is rounded up to 8 bytes.

@@ -6,7 +6,8 @@
  * explicit s_axilite offset= pragmas; tests/hls/regmap_check verifies that
  * the two never disagree. The kernel driver and its hardware model include
  * this file. Layout follows Vitis HLS's ap_ctrl_hs block at 0x00..0x0c and
- * one 32-bit argument per 8 bytes from 0x10.
+ * one 32-bit argument per 8 bytes from 0x10. The adapter decodes 8 address
+ * bits: offsets in 0x00..0xff that name no register below read as 0.
  */
 #ifndef ZYNQTAG_REGS_H
 #define ZYNQTAG_REGS_H
@@ -45,7 +46,44 @@
 #define ZT_REG_BLUR_ADDR		0x60
 #define ZT_REG_MAG_ADDR			0x68
 #define ZT_REG_THETA_ADDR		0x70
-#define ZT_REG_SPAN			0x80	/* size of the register block */
+
+/*
+ * Identification: two read-only registers, the core's output arguments
+ * `ident` and `version`. Vitis HLS gives an output scalar on s_axilite a data
+ * register (read-only) and, 4 bytes above it, a control register whose bit 0
+ * (ap_vld) is set when the core writes the value and cleared when it is read.
+ * The core writes both at the start of every run, valid or refused; after a
+ * reset of the PL the data registers read 0 until the first run. So a driver
+ * identifies the core by starting one refused run (all arguments 0: width 0 is
+ * refused, no memory is touched, ap_done follows within a few clocks) and then
+ * reading IDENT and VERSION.
+ */
+#define ZT_REG_IDENT			0x78	/* R: ZT_IDENT_VALUE */
+#define ZT_REG_IDENT_CTRL		0x7c	/* R/COR: ZT_REG_OUT_VLD */
+#define ZT_REG_VERSION			0x80	/* R: ZT_VERSION_VALUE */
+#define ZT_REG_VERSION_CTRL		0x84	/* R/COR: ZT_REG_OUT_VLD */
+#define ZT_REG_OUT_VLD			(1u << 0)	/* ap_vld of an output */
+#define ZT_REG_SPAN			0x88	/* end of the last register */
+
+/* "ZTAG" in ASCII, 'Z' in the most significant byte */
+#define ZT_IDENT_VALUE			0x5a544147u
+/*
+ * VERSION: major in 31:16 (a change the driver must know: registers moved or
+ * their meaning changed), minor in 15:0 (compatible additions).
+ */
+#define ZT_VERSION_MAJOR_SHIFT		16
+#define ZT_VERSION_MAJOR_MASK		0xffff0000u
+#define ZT_VERSION_MINOR_SHIFT		0
+#define ZT_VERSION_MINOR_MASK		0x0000ffffu
+#define ZT_VERSION_MAJOR		1u
+#define ZT_VERSION_MINOR		0u
+#define ZT_VERSION_VALUE		\
+	((ZT_VERSION_MAJOR << ZT_VERSION_MAJOR_SHIFT) | \
+	 (ZT_VERSION_MINOR << ZT_VERSION_MINOR_SHIFT))
+#define ZT_VERSION_GET_MAJOR(v)		\
+	(((v) & ZT_VERSION_MAJOR_MASK) >> ZT_VERSION_MAJOR_SHIFT)
+#define ZT_VERSION_GET_MINOR(v)		\
+	(((v) & ZT_VERSION_MINOR_MASK) >> ZT_VERSION_MINOR_SHIFT)
 
 /*
  * The AXI4 masters move 64-bit beats: plane addresses and strides must be

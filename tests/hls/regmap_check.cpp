@@ -7,9 +7,12 @@
 //    follow argument order and silently move registers);
 //  - each offset equals the regs.h register of that argument, by one naming
 //    rule: pointer (m_axi) argument `p` <-> ZT_REG_<P>_ADDR, scalar `s` <->
-//    ZT_REG_<S>;
+//    ZT_REG_<S>, output scalar (a pointer on s_axilite only) `o` <-> ZT_REG_<O>
+//    with its ap_vld control register ZT_REG_<O>_CTRL 4 bytes above, where
+//    Vitis HLS puts it;
 //  - every argument register regs.h defines (a hex offset in 0x10..ZT_REG_SPAN)
 //    is claimed by exactly one argument; offsets are 8-byte aligned and unique;
+//  - ZT_REG_SPAN is the end of the last argument's 8-byte slot, no more, no less;
 //  - the block protocol is ap_ctrl_hs on the same bundle, and regs.h's
 //    handshake registers sit where Vitis HLS puts them (0x00/0x04/0x08/0x0c);
 //  - run_hls.tcl sets 32-bit m_axi addresses, so each pointer is one 8-byte slot.
@@ -91,8 +94,13 @@ std::vector<Pragma> interface_pragmas(const std::string& src) {
     return out;
 }
 
-// Parameter names of `void zt_core(...)` (the definition).
-std::vector<std::string> top_parameters(const std::string& src, std::vector<std::string>& errs) {
+struct Param {
+    std::string name;
+    bool pointer;
+};
+
+// Parameters of `void zt_core(...)` (the definition).
+std::vector<Param> top_parameters(const std::string& src, std::vector<std::string>& errs) {
     const std::string s = strip_comments(src);
     const std::regex def("\\bvoid\\s+zt_core\\s*\\(([^)]*)\\)\\s*\\{");
     std::smatch m;
@@ -100,14 +108,14 @@ std::vector<std::string> top_parameters(const std::string& src, std::vector<std:
         errs.push_back("the definition of the top function void zt_core(...) was not found");
         return {};
     }
-    std::vector<std::string> names;
+    std::vector<Param> names;
     std::stringstream list(m[1].str());
     std::string param;
     const std::regex last_ident("([A-Za-z_][A-Za-z0-9_]*)\\s*(\\[[^\\]]*\\])?\\s*$");
     while (std::getline(list, param, ',')) {
         std::smatch pm;
         if (std::regex_search(param, pm, last_ident))
-            names.push_back(pm[1]);
+            names.push_back({pm[1], param.find('*') != std::string::npos});
         else
             errs.push_back("cannot read the top function's parameter '" + param + "'");
     }
@@ -166,7 +174,7 @@ std::vector<std::string> check(const std::string& hls, const std::string& regs,
     }
 
     const std::vector<Pragma> pragmas = interface_pragmas(hls);
-    const std::vector<std::string> params = top_parameters(hls, errs);
+    const std::vector<Param> params = top_parameters(hls, errs);
     std::map<std::string, std::vector<const Pragma*>> axil, maxi;
     bool ctrl_hs = false, ret_axil = false;
     for (const auto& p : pragmas) {
@@ -192,7 +200,9 @@ std::vector<std::string> check(const std::string& hls, const std::string& regs,
 
     std::map<unsigned long, std::string> used;   // offset -> argument
     std::map<std::string, std::string> claimed;  // register -> argument
-    for (const auto& name : params) {
+    unsigned long end = 0;                       // end of the last argument's slot
+    for (const auto& param : params) {
+        const std::string& name = param.name;
         if (!axil.count(name)) {
             errs.push_back("argument '" + name + "' has no s_axilite pragma");
             continue;
@@ -216,11 +226,13 @@ std::vector<std::string> check(const std::string& hls, const std::string& regs,
             continue;
         }
         const bool pointer = maxi.count(name) != 0;
+        const bool output = param.pointer && !pointer;  // a pointer to a scalar on s_axilite
         if (pointer && (!maxi[name].front()->kv.count("offset") ||
                         maxi[name].front()->kv.at("offset") != "slave"))
             errs.push_back("pointer argument '" + name +
                            "' must take its address from a register (m_axi offset=slave)");
         const std::string reg = "ZT_REG_" + upper(name) + (pointer ? "_ADDR" : "");
+        end = std::max(end, off + 8);
         if (off % 8 != 0)
             errs.push_back("argument '" + name + "' at " + hex(off) + " is not 8-byte aligned");
         if (off < 0x10 || off >= span)
@@ -238,9 +250,26 @@ std::vector<std::string> check(const std::string& hls, const std::string& regs,
         if (arg_regs[reg] != off)
             errs.push_back("argument '" + name + "': HLS offset " + hex(off) + ", regs.h " + reg +
                            " = " + hex(arg_regs[reg]));
+        if (output) {
+            // Vitis HLS: "Control signal of <o>", bit 0 <o>_ap_vld, at data + 4.
+            const std::string ctrl = reg + "_CTRL";
+            if (!arg_regs.count(ctrl)) {
+                errs.push_back("output argument '" + name + "': regs.h has no " + ctrl +
+                               " (its ap_vld control register at " + hex(off + 4) + ")");
+            } else {
+                claimed[ctrl] = name;
+                if (arg_regs[ctrl] != off + 4)
+                    errs.push_back("output argument '" + name + "': regs.h " + ctrl + " = " +
+                                   hex(arg_regs[ctrl]) + ", Vitis HLS puts it at " + hex(off + 4));
+            }
+        }
     }
+    if (errs.empty() && end != span)
+        errs.push_back("regs.h ZT_REG_SPAN = " + hex(span) +
+                       ", but the last argument's slot ends at " + hex(end));
     for (const auto& [port, list] : axil) {
-        if (std::find(params.begin(), params.end(), port) == params.end())
+        if (std::find_if(params.begin(), params.end(),
+                         [&](const Param& p) { return p.name == port; }) == params.end())
             errs.push_back("s_axilite pragma for '" + port +
                            "', which is not an argument of zt_core");
         (void)list;
@@ -270,15 +299,17 @@ std::vector<std::string> check_parser_against_compiler(const std::string& regs) 
 #define ZT_COMPILED(r) \
     { #r, static_cast < unsigned long>(r) }
     const std::pair<const char*, unsigned long> compiled[] = {
-        ZT_COMPILED(ZT_REG_CTRL),       ZT_COMPILED(ZT_REG_GIE),
-        ZT_COMPILED(ZT_REG_IER),        ZT_COMPILED(ZT_REG_ISR),
-        ZT_COMPILED(ZT_REG_WIDTH),      ZT_COMPILED(ZT_REG_HEIGHT),
-        ZT_COMPILED(ZT_REG_SRC_STRIDE), ZT_COMPILED(ZT_REG_BLUR_STRIDE),
-        ZT_COMPILED(ZT_REG_MAG_STRIDE), ZT_COMPILED(ZT_REG_THETA_STRIDE),
-        ZT_COMPILED(ZT_REG_COEF01),     ZT_COMPILED(ZT_REG_COEF23),
-        ZT_COMPILED(ZT_REG_PLANES),     ZT_COMPILED(ZT_REG_SRC_ADDR),
-        ZT_COMPILED(ZT_REG_BLUR_ADDR),  ZT_COMPILED(ZT_REG_MAG_ADDR),
-        ZT_COMPILED(ZT_REG_THETA_ADDR), ZT_COMPILED(ZT_REG_SPAN),
+        ZT_COMPILED(ZT_REG_CTRL),         ZT_COMPILED(ZT_REG_GIE),
+        ZT_COMPILED(ZT_REG_IER),          ZT_COMPILED(ZT_REG_ISR),
+        ZT_COMPILED(ZT_REG_WIDTH),        ZT_COMPILED(ZT_REG_HEIGHT),
+        ZT_COMPILED(ZT_REG_SRC_STRIDE),   ZT_COMPILED(ZT_REG_BLUR_STRIDE),
+        ZT_COMPILED(ZT_REG_MAG_STRIDE),   ZT_COMPILED(ZT_REG_THETA_STRIDE),
+        ZT_COMPILED(ZT_REG_COEF01),       ZT_COMPILED(ZT_REG_COEF23),
+        ZT_COMPILED(ZT_REG_PLANES),       ZT_COMPILED(ZT_REG_SRC_ADDR),
+        ZT_COMPILED(ZT_REG_BLUR_ADDR),    ZT_COMPILED(ZT_REG_MAG_ADDR),
+        ZT_COMPILED(ZT_REG_THETA_ADDR),   ZT_COMPILED(ZT_REG_IDENT),
+        ZT_COMPILED(ZT_REG_IDENT_CTRL),   ZT_COMPILED(ZT_REG_VERSION),
+        ZT_COMPILED(ZT_REG_VERSION_CTRL), ZT_COMPILED(ZT_REG_SPAN),
     };
 #undef ZT_COMPILED
     for (const auto& [name, value] : compiled) {
@@ -325,9 +356,19 @@ int self_test(const std::string& hls, const std::string& regs, const std::string
          "$01direct"},
         {"a register moved in regs.h", 1, "(#define ZT_REG_MAG_ADDR\\s+)0x68", "$010x78"},
         {"a register added to regs.h", 1, "(#define ZT_REG_SPAN)",
-         "#define ZT_REG_EXTRA 0x78\n$01"},
+         "#define ZT_REG_EXTRA 0x74\n$01"},
         {"a register dropped from regs.h", 1, "#define ZT_REG_COEF23[^\\n]*\\n", ""},
-        {"the span shrunk under the arguments", 1, "(#define ZT_REG_SPAN\\s+)0x80", "$010x60"},
+        {"the span shrunk under the arguments", 1, "(#define ZT_REG_SPAN\\s+)0x88", "$010x60"},
+        {"the span cut inside the last register", 1, "(#define ZT_REG_SPAN\\s+)0x88", "$010x84"},
+        {"the span larger than the registers", 1, "(#define ZT_REG_SPAN\\s+)0x88", "$010x100"},
+        {"an output moved", 0, "(port = ident bundle = control offset = )0x78", "$010x90"},
+        {"an output's control register dropped from regs.h", 1,
+         "#define ZT_REG_VERSION_CTRL[^\\n]*\\n", ""},
+        {"an output's control register not 4 bytes above its data", 1,
+         "(#define ZT_REG_IDENT_CTRL\\s+)0x7c", "$010x74"},
+        {"an output made an m_axi pointer", 0,
+         "(#pragma HLS INTERFACE mode = s_axilite port = version[^\\n]*\\n)",
+         "$01#pragma HLS INTERFACE mode = m_axi port = version bundle = gmem_v offset = slave\n"},
         {"the handshake block moved", 1, "(#define ZT_REG_ISR\\s+)0x0c", "$010x10"},
         {"64-bit addresses", 2, "-m_axi_addr64=false", "-m_axi_addr64=true"},
     };

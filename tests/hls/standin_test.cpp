@@ -69,9 +69,13 @@ TEST(Core, RefusedFrameTouchesNothing) {
     zt_beat_t src[4] = {}, out[4];
     for (auto& b : out)
         b = zt_beat_t(uint64_t{0xa5a5a5a5a5a5a5a5});
-    zt_core(8, 8, 8, 8, 16, 16, 1024, 0, ZT_REG_PLANES_ALL, src, out, out, out);  // width 8
+    uint32_t ident = 0, version = 0;
+    zt_core(8, 8, 8, 8, 16, 16, 1024, 0, ZT_REG_PLANES_ALL, src, out, out, out, &ident,
+            &version);  // width 8
     for (const auto& b : out)
         EXPECT_EQ(b.to_uint64(), uint64_t{0xa5a5a5a5a5a5a5a5});
+    EXPECT_EQ(ident, ZT_IDENT_VALUE);
+    EXPECT_EQ(version, ZT_VERSION_VALUE);
 }
 
 // The threaded DATAFLOW mode: bounded FIFOs, and a deadlock detector that

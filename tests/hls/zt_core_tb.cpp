@@ -493,6 +493,12 @@ void check_plane(const char* plane, BeatBuffer& buf, bool written, int w, int h,
     }
 }
 
+std::string hex32(uint32_t v) {
+    char b[16];
+    std::snprintf(b, sizeof b, "0x%08x", v);
+    return b;
+}
+
 // Runs one case; returns true if it passed.
 bool run_case(const Case& c) {
     Frame f;
@@ -533,13 +539,19 @@ bool run_case(const Case& c) {
 
     const bool blur_on = c.planes & ZT_REG_PLANES_BLUR, mag_on = c.planes & ZT_REG_PLANES_MAG,
                theta_on = c.planes & ZT_REG_PLANES_THETA;
+    uint32_t ident = 0, version = 0;
     zt_core(static_cast<uint32_t>(w), static_cast<uint32_t>(h), src_stride, blur_stride, mag_stride,
             theta_stride, coef01(c.k), coef23(c.k), c.planes, src.core(),
             c.null_disabled && !blur_on ? nullptr : blur.core(),
             c.null_disabled && !mag_on ? nullptr : mag.core(),
-            c.null_disabled && !theta_on ? nullptr : theta.core());
+            c.null_disabled && !theta_on ? nullptr : theta.core(), &ident, &version);
 
     Failures fail;
+    // Every run, refused or not, presents the identification registers.
+    if (ident != ZT_IDENT_VALUE)
+        fail.add("IDENT reads " + hex32(ident) + ", not " + hex32(ZT_IDENT_VALUE));
+    if (version != ZT_VERSION_VALUE)
+        fail.add("VERSION reads " + hex32(version) + ", not " + hex32(ZT_VERSION_VALUE));
     if (std::memcmp(src_before.data(), src.raw(), src.total_bytes()) != 0)
         fail.add("the source buffer was modified");
     if (c.expect_refused) {
