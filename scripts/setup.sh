@@ -27,6 +27,9 @@ PACKAGES=(
   tcl
   # the HLS cycle model and the pixel constants' derivation (tests/planes)
   python3
+  # the A9 cost model: QEMU's TCG plugins built from Debian's qemu source package
+  # (apt-get source needs dpkg-dev; the example plugins use glib)
+  dpkg-dev libglib2.0-dev
   # device tree: dtc and dt-schema (dt-doc-validate, dt-validate)
   device-tree-compiler dt-schema python3-yaml
 )
@@ -40,6 +43,30 @@ if ! dpkg --print-foreign-architectures | grep -qx armhf; then
   echo "setup: adding the armhf architecture (for the VM bench's armhf packages)"
   dpkg --add-architecture armhf
   NEED_UPDATE=1
+fi
+
+# The A9 cost model (tools/a9/qemu-plugins.sh) fetches the source of the
+# installed qemu-user: a deb-src entry for each of this machine's Debian
+# mirrors, in a file of its own.
+SRC_LIST=/etc/apt/sources.list.d/zynqtag-src.sources
+if [ ! -f "$SRC_LIST" ]; then
+  src=""
+  for f in /etc/apt/sources.list.d/*.sources; do
+    [ -f "$f" ] && [ "$f" != "$SRC_LIST" ] || continue
+    grep -q "^URIs:.*debian" "$f" || continue
+    src+=$(sed -n '/^#/d;s/^Types:.*\bdeb\b.*/Types: deb-src/;p' "$f")$'\n\n'
+  done
+  if [ -f /etc/apt/sources.list ]; then
+    src_lines=$(sed -n 's/^deb \(.*debian.*\)/deb-src \1/p' /etc/apt/sources.list)
+  fi
+  if [ -n "$src" ] || [ -n "${src_lines:-}" ]; then
+    echo "setup: adding deb-src entries for this machine's Debian mirrors ($SRC_LIST)"
+    printf '# zynqtag (scripts/setup.sh): Debian source packages, for the A9 cost model\n%s' "$src" > "$SRC_LIST"
+    if [ -n "${src_lines:-}" ]; then
+      printf '%s\n' "$src_lines" > /etc/apt/sources.list.d/zynqtag-src.list
+    fi
+    NEED_UPDATE=1
+  fi
 fi
 
 missing=()

@@ -1,0 +1,26 @@
+# The Cortex-A9 cost model (docs/a9-model.md): the armhf build under qemu-arm
+# with TCG plugins built from Debian's qemu source package, counts turned into
+# time at 667 MHz. Writes $(BUILD)/a9/report.json and $(BUILD)/a9/table.md.
+#
+#   make a9-model               the small frame set (make test runs this)
+#   make a9-model A9_SET=full   every rendered scene and real photo
+A9_SET ?= small
+A9_OUT := $(BUILD)/a9
+
+.PHONY: a9-plugins a9-model
+
+a9-plugins:
+	tools/a9/qemu-plugins.sh $(A9_OUT)/plugins
+
+# Re-configures both trees: ones made before tools/a9/ existed do not know it.
+a9-model: a9-plugins $(BUILD)/CMakeCache.txt
+	cmake -S . -B $(BUILD) > /dev/null
+	cmake --build $(BUILD) -j $(JOBS) --target zynqtag-render zt-a9-prepare zt-a9-frames
+	cmake -S . -B $(BUILD_ARM) -DCMAKE_BUILD_TYPE=$(CMAKE_TYPE) \
+	      -DCMAKE_TOOLCHAIN_FILE=$(CURDIR)/cmake/armhf-toolchain.cmake > /dev/null
+	cmake --build $(BUILD_ARM) -j $(JOBS) --target zt-a9-frames
+	python3 tools/a9/model.py run --build $(BUILD) --armhf $(BUILD_ARM) --set $(A9_SET) \
+	        --host-check --calibration $(A9_OUT)/calibration.json
+
+# (TEST_STEPS once the Makefile has it; TEST_PREREQS works the same until then)
+TEST_PREREQS += a9-model
