@@ -3,9 +3,17 @@
 # via multiarch; its -dev package cannot be co-installed with the amd64 one, so
 # the cross build uses the architecture-independent headers from /usr/include and
 # links the armhf shared object by its full name).
+# One file per stage (pipeline.hpp names the data passed between them).
 target_sources(zynqtag PRIVATE
   detector.cpp
+  edges.cpp
+  clusters.cpp
+  segments.cpp
+  chains.cpp
+  quads.cpp
+  decode_stage.cpp
   decode.cpp
+  reconcile.cpp
   geometry.cpp
   family.cpp
   workers.cpp)

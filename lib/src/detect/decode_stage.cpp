@@ -1,0 +1,65 @@
+// Decode (the original's step 8): per quad, each side refined against the
+// image gradient (refine_quad), then decoded by every family of the quad's
+// polarity (FamilyDecoder, decode.cpp). Quads are decoded in parallel, each
+// into its own result slots, so the results are the same for any number of
+// threads.
+#include <algorithm>
+
+#include "detect/pipeline.hpp"
+
+namespace zt {
+namespace detail {
+
+DecodeStage::DecodeStage(const DetectorParams& p, const std::vector<TagFamily>& fams, int threads)
+    : refine_(p.refine_edges), sharpening_(p.decode_sharpening), fams_(&fams) {
+    decoders_.reserve(fams.size());
+    int maxw = 0;
+    for (const TagFamily& f : fams) {
+        decoders_.emplace_back(f,
+                               FamilyDecoder::safe_hamming(f, p.max_hamming, p.max_false_accept));
+        maxw = std::max(maxw, f.total_width);
+    }
+    scratch_.resize(threads);
+    for (DecodeScratch& s : scratch_)
+        s.resize(maxw);
+}
+
+void DecodeStage::resize(size_t max_quads) {
+    const size_t n = max_quads * fams_->size();
+    if (results_.size() < n)
+        results_.resize(n);
+}
+
+void DecodeStage::decode_quad(const FrameInput& f, Quad& q, QuadResult* res, int worker) {
+    const int nf = static_cast<int>(fams_->size());
+    for (int k = 0; k < nf; k++)
+        res[k].valid = false;
+    Vec2 c[4];
+    for (int k = 0; k < 4; k++)
+        c[k] = q.p[k];
+    if (refine_)
+        refine_quad(f.img, c, q.light_inside);
+    for (int k = 0; k < 4; k++)
+        q.p[k] = c[k];
+    for (int k = 0; k < nf; k++) {
+        if ((*fams_)[k].reversed_border != q.light_inside)
+            continue;
+        decoders_[k].decode(f.img, c, sharpening_, scratch_[worker], res[k]);
+    }
+}
+
+DecodeSet DecodeStage::run(const FrameInput& f, const QuadSet& qs, WorkerPool& pool) {
+    const int nf = static_cast<int>(fams_->size());
+    auto one = [&](int i, int worker) {
+        decode_quad(f, qs.quad[i], &results_[static_cast<size_t>(i) * nf], worker);
+    };
+    parallel_for(pool, qs.count, one);
+    DecodeSet out;
+    out.result = results_.data();
+    out.quads = qs.count;
+    out.families = nf;
+    return out;
+}
+
+}  // namespace detail
+}  // namespace zt
