@@ -35,7 +35,9 @@ target_include_directories(zt_shared INTERFACE
 # Host-only dependencies (not installed for armhf).
 if(NOT ZT_CROSS_ARMHF)
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
-  find_package(GTest REQUIRED)
+  if(BUILD_TESTING)
+    find_package(GTest REQUIRED)
+  endif()
 endif()
 find_package(PkgConfig REQUIRED)
 

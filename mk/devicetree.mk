@@ -55,7 +55,9 @@ $(DT_VM_DTB): $(DT_VM_BASE) $(DT_SRC)/vm/make-vm-dtb.sh $(DT_DEPS)
 # linux-source (scripts/setup.sh installs it): the base the overlays are
 # applied to, and the includes of the binding's example.
 DT_LINUX := $(DT_OUT)/linux
-DT_LINUX_TAR = $(lastword $(sort $(wildcard /usr/src/linux-source-*.tar.xz)))
+# (looked up when the recipe runs: make caches directory listings, and set-up
+# may have installed the tarball after this makefile was read)
+DT_LINUX_TAR = $(shell ls /usr/src/linux-source-*.tar.xz 2>/dev/null | sort -V | tail -n 1)
 
 $(DT_LINUX)/.stamp:
 	@test -n "$(DT_LINUX_TAR)" || { echo "dtbs-check: no /usr/src/linux-source-*.tar.xz (Debian package linux-source; run scripts/setup.sh)" >&2; exit 1; }
@@ -99,6 +101,6 @@ $(DT_EXAMPLE): $(DT_BINDING) $(DT_LINUX)/.stamp
 dtbs-check: dtbs $(DT_SCHEMA) $(DT_EXAMPLE) $(DT_TEST_BASE) $(DT_TESTS)
 	@$(DT_SRC)/scripts/dtbs-check.sh $(DT_OUT) $(DT_LINUX) $(ZT_PIXEL_H)
 
-TEST_PREREQS += dtbs-check
+TEST_STEPS += dtbs-check
 
 -include $(wildcard $(DT_OUT)/*.d $(DT_OUT)/tests/*.d)

@@ -1,6 +1,6 @@
 # HLS core (hls/): its C simulation and register-map check, without the Xilinx
-# tools. `make test` runs the same tests through ctest (label "hls"), so nothing
-# is added to TEST_PREREQS. The Vitis/Vivado flows are `make -C hls ip|bitstream`.
+# tools: ctest's "hls" label, run as its own make test step (the ctest step
+# leaves that label out). The Vitis/Vivado flows are `make -C hls ip|bitstream`.
 
 HLS_CSIM_TARGETS := zt_hls_csim zt_hls_regmap_check zt_hls_standin_test zt_hls_core_cxx14
 
@@ -9,3 +9,5 @@ hls-csim: $(BUILD)/CMakeCache.txt
 	cmake -S . -B $(BUILD) > /dev/null
 	cmake --build $(BUILD) -j $(JOBS) --target $(HLS_CSIM_TARGETS)
 	cd $(BUILD) && ctest --output-on-failure -L hls
+
+TEST_STEPS += hls-csim

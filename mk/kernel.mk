@@ -37,33 +37,40 @@ kernel-build-one:
 	  if grep -E 'warning:|error:' $$out/build.log; then echo "kernel: $$ZT_KVER: warnings" >&2; exit 1; fi
 
 # checkpatch.pl from Debian's linux-source tarball (extracted once into build/),
-# then sparse on a full rebuild against each kernel.
-KERNEL_SRC_TAR := $(firstword $(wildcard /usr/src/linux-source-*.tar.xz))
+# then sparse on a full rebuild against each kernel. The tarball is looked up
+# when the recipe runs: make caches directory listings, and set-up may have
+# installed it after this makefile was read.
 CHECKPATCH_DIR := build/checkpatch
 
 $(CHECKPATCH_DIR)/.stamp:
-	@test -n "$(KERNEL_SRC_TAR)" || { echo "kernel-check: no /usr/src/linux-source-*.tar.xz (make setup)" >&2; exit 1; }
-	mkdir -p $(CHECKPATCH_DIR)
-	tar -xf $(KERNEL_SRC_TAR) -C $(CHECKPATCH_DIR) --strip-components=1 --wildcards \
-	  '*/scripts/checkpatch.pl' '*/scripts/spelling.txt' '*/scripts/const_structs.checkpatch'
+	@tar=$$(ls /usr/src/linux-source-*.tar.xz 2>/dev/null | sort -V | tail -n 1); \
+	  test -n "$$tar" || { echo "kernel-check: no /usr/src/linux-source-*.tar.xz (make setup)" >&2; exit 1; }; \
+	  mkdir -p $(CHECKPATCH_DIR); echo "kernel-check: extracting checkpatch.pl from $$tar"; \
+	  tar -xf $$tar -C $(CHECKPATCH_DIR) --strip-components=1 --wildcards \
+	    '*/scripts/checkpatch.pl' '*/scripts/spelling.txt' '*/scripts/const_structs.checkpatch'
 	touch $@
 
 # zynqtag-compat.h is the one place that compares LINUX_VERSION_CODE, which
 # checkpatch flags (LINUX_VERSION_CODE, CONSTANT_COMPARISON) because in-tree
 # code has no use for it; an out-of-tree module built for 6.1 and 6.12 must.
 # Those two types are ignored for that file only; everything else is --strict.
-CHECKPATCH := $(CHECKPATCH_DIR)/scripts/checkpatch.pl --strict --no-tree --terse --show-types \
+# Each file must end in checkpatch's own "total: 0 errors, 0 warnings, 0 checks"
+# line: a checkpatch that crashes, or never reaches a file, prints none.
+CHECKPATCH := $(CHECKPATCH_DIR)/scripts/checkpatch.pl --strict --no-tree --show-types \
               --ignore SPDX_LICENSE_TAG,FILE_PATH_CHANGES
+CHECKPATCH_FILES = $(sort $(wildcard kernel/*.c kernel/*.h) kernel/uapi/linux/zynqtag.h)
 kernel-check: $(CHECKPATCH_DIR)/.stamp kernel-fetch
-	@set -e; echo "kernel-check: checkpatch --strict"; \
-	  { $(CHECKPATCH) -f $(filter-out kernel/zynqtag-compat.h,$(wildcard kernel/*.c kernel/*.h)) || true; \
-	    $(CHECKPATCH) --ignore LINUX_VERSION_CODE,CONSTANT_COMPARISON -f kernel/zynqtag-compat.h || true; \
-	  } | tee build/checkpatch/report.txt; \
-	  if grep -qE ': (ERROR|WARNING|CHECK):' build/checkpatch/report.txt; then \
-	    echo "kernel-check: checkpatch found problems" >&2; exit 1; fi
+	@echo "kernel-check: checkpatch --strict"; bad=0; n=0; \
+	  for f in $(CHECKPATCH_FILES); do \
+	    extra=; [ $$f = kernel/zynqtag-compat.h ] && extra="--ignore LINUX_VERSION_CODE,CONSTANT_COMPARISON"; \
+	    out=$$($(CHECKPATCH) $$extra -f $$f 2>&1); rc=$$?; n=$$((n + 1)); \
+	    if [ $$rc -ne 0 ] || ! grep -q '^total: 0 errors, 0 warnings, 0 checks, ' <<<"$$out"; then \
+	      echo "$$out" | grep -vE '^(-+|NOTE: .*)$$'; echo "kernel-check: $$f: not clean (checkpatch exit $$rc)" >&2; bad=1; \
+	    else echo "  $$f: $$(grep '^total:' <<<"$$out")"; fi; \
+	  done; [ $$bad -eq 0 ] || exit 1; echo "kernel-check: checkpatch clean, $$n files"
 	@set -e; for k in $(KERNELS); do \
 	  rm -f build/kernel/$$k/*.o; \
 	  $(MAKE) --no-print-directory kernel-build-one KSERIES=$$k KBUILD_EXTRA=C=1; done
 	@echo "kernel-check: checkpatch and sparse clean for $(KERNELS)"
 
-TEST_PREREQS += kernel-check
+TEST_STEPS += kernel-check

@@ -11,4 +11,8 @@
 vm-test: kernel build armhf
 	tests/vm/run.sh $(KERNELS)
 
-TEST_PREREQS += vm-test
+# One kernel per make test step, so each has its own verdict in the summary.
+vm-test-%:
+	@$(MAKE) --no-print-directory vm-test KERNELS=$*
+
+TEST_STEPS += $(addprefix vm-test-,$(KERNELS))

@@ -5,11 +5,19 @@
 # armhf kernels and v4l-utils with `apt-get download`.
 set -euo pipefail
 
-# One list, one place. Grouped by what needs them.
-PACKAGES=(
-  # host build and tests
-  build-essential cmake pkg-config clang-format git
-  libgtest-dev libopencv-dev libapriltag-dev libeigen3-dev libdrm-dev
+# One list, one place, in two profiles:
+#   scripts/setup.sh demo    what `make demo` needs: the host build of the library
+#                            and programs (OpenCV, libapriltag, Eigen)
+#   scripts/setup.sh test    (the default) the demo's packages and everything
+#                            `make test` runs: tests, cross builds, kernel, VM, HLS, DT
+profile=${1:-test}
+DEMO_PACKAGES=(
+  build-essential cmake pkg-config
+  libopencv-dev libapriltag-dev libeigen3-dev libdrm-dev
+)
+TEST_PACKAGES=(
+  # host tests
+  clang-format git libgtest-dev
   # fuzzing (libFuzzer) and sanitizers
   clang libclang-rt-14-dev
   # armhf cross build of lib/ and tools/, and user-mode runs of it
@@ -22,7 +30,7 @@ PACKAGES=(
   # kernel module: cross build, checkpatch (from linux-source), sparse, VM bench
   bc bison flex libssl-dev libelf-dev kmod cpio xz-utils
   sparse linux-source qemu-system-arm
-  # (the amd64 linux-kbuild matching each armhf kernel is added below)
+  # (the amd64 linux-kbuild of each pinned armhf kernel is added below)
   # HLS: the Tcl flows' dry run (tclsh) in make test; Vitis/Vivado are the user's
   tcl
   # the HLS cycle model and the pixel constants' derivation (tests/planes)
@@ -33,13 +41,18 @@ PACKAGES=(
   # device tree: dtc and dt-schema (dt-doc-validate, dt-validate)
   device-tree-compiler dt-schema python3-yaml
 )
+case "$profile" in
+demo) PACKAGES=("${DEMO_PACKAGES[@]}") ;;
+test) PACKAGES=("${DEMO_PACKAGES[@]}" "${TEST_PACKAGES[@]}") ;;
+*) echo "scripts/setup.sh: unknown profile '$profile' (demo or test)" >&2; exit 2 ;;
+esac
 
 if [ "$(id -u)" -ne 0 ]; then
   echo "scripts/setup.sh: must run as root to install Debian packages (try: sudo make ...)" >&2
   exit 1
 fi
 
-if ! dpkg --print-foreign-architectures | grep -qx armhf; then
+if [ "$profile" = test ] && ! dpkg --print-foreign-architectures | grep -qx armhf; then
   echo "setup: adding the armhf architecture (for the VM bench's armhf packages)"
   dpkg --add-architecture armhf
   NEED_UPDATE=1
@@ -75,15 +88,15 @@ for p in "${PACKAGES[@]}"; do
 done
 
 if [ ${#missing[@]} -gt 0 ] || [ -n "${NEED_UPDATE:-}" ] || [ ! -d /var/lib/apt/lists ] ||
-   [ -z "$(ls /var/lib/apt/lists/*armhf_Packages 2>/dev/null)" ]; then
+   { [ "$profile" = test ] && [ -z "$(ls /var/lib/apt/lists/*armhf_Packages* 2>/dev/null)" ]; }; then
   echo "setup: apt-get update"
   apt-get update -q
 fi
 
 # Kernel module / VM bench: the amd64 linux-kbuild of exactly the version of
-# each armhf kernel the bench uses (resolved at run time by tests/vm/resolve.sh,
-# the one place that knows; several linux-kbuild-6.12.*+deb12 exist).
-for series in 6.1 6.12; do
+# each armhf kernel the bench uses (pinned in tests/vm/pins.txt, read through
+# tests/vm/resolve.sh; several linux-kbuild-6.12.*+deb12 exist).
+for series in $([ "$profile" = test ] && echo 6.1 6.12); do
   res=$("$(dirname "$0")/../tests/vm/resolve.sh" "$series") ||
     { echo "setup: cannot resolve the kernel packages for $series" >&2; exit 1; }
   kb=$(sed -n 's/^ZT_KBUILD=//p' <<<"$res")
@@ -94,7 +107,7 @@ for series in 6.1 6.12; do
 done
 
 if [ ${#missing[@]} -eq 0 ]; then
-  echo "setup: all required Debian packages are installed"
+  echo "setup: all Debian packages of the $profile profile are installed"
   exit 0
 fi
 echo "setup: installing ${#missing[@]} Debian package(s): ${missing[*]}"

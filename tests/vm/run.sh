@@ -120,11 +120,14 @@ build_initramfs() { # series -> $d/initrd.gz
 	rm -rf "$ir"
 	mkdir -p "$ir"/{bin,sbin,lib,usr/bin,zt/bin,zt/data,zt/guest.d,opt/zt/bin,opt/zt/lib,lib/modules/zt}
 	local u=$vm/userland/root
-	cp "$u/bin/busybox" "$ir/bin/busybox"
+	# Debian 13's packages are merged-/usr: /usr/bin/busybox, the loader at
+	# /usr/lib/ld-linux-armhf.so.3 (reached through /lib, its ELF interpreter path)
+	cp "$u/usr/bin/busybox" "$ir/bin/busybox"
 	ln -s busybox "$ir/bin/sh"
-	cp -a "$u/lib/." "$ir/lib/"
 	mkdir -p "$ir/usr/lib"
-	cp -a "$u/usr/lib/arm-linux-gnueabihf" "$ir/usr/lib/"
+	cp -a "$u/usr/lib/." "$ir/usr/lib/"
+	cp -a "$ir/usr/lib/ld-linux-armhf.so.3" "$ir/lib/"
+	ln -s ../usr/lib/arm-linux-gnueabihf "$ir/lib/arm-linux-gnueabihf"
 	cp "$u/usr/bin/v4l2-ctl" "$u/usr/bin/v4l2-compliance" "$ir/usr/bin/"
 	# kernel modules: the closure of what the tests load, decompressed
 	local m
@@ -154,6 +157,13 @@ build_initramfs() { # series -> $d/initrd.gz
 	(cd "$ir" && find . | cpio -o -H newc --quiet | gzip -1) >"$d/initrd.gz"
 }
 
+# The exact packages this run uses (tests/vm/pins.txt, the one record of them).
+echo "vm-test: packages (tests/vm/pins.txt):"
+for k in "$@"; do
+	awk -v g="kernel-$k" '$1 == g { printf "  %-44s %s\n", $4, $5 }' "$here/pins.txt"
+done
+awk '$1 == "guest" && $4 ~ /^(v4l-utils|libc6|busybox-static):/ { printf "  %-44s %s (guest, %s)\n", $4, $5, $3 }' "$here/pins.txt"
+
 summary=()
 fail=0
 for k in "$@"; do
@@ -165,10 +175,13 @@ for k in "$@"; do
 	echo "vm-test $k: building the initramfs"
 	build_initramfs "$k" || die "initramfs for $k failed"
 
-	# the virt machine's tree plus the model's node, from devicetree/
+	# the virt machine's tree plus the model's node, from devicetree/.
+	# -nodefaults everywhere: QEMU's default NIC wants an option ROM
+	# (efi-virtio.rom, from ipxe-qemu) that a minimal machine lacks.
 	rm -f "$d/base.dtb" "$d/vm.dtb"
 	qemu-system-arm -M virt,dumpdtb="$d/base.dtb" -cpu cortex-a15 -m 512 -smp "$QEMU_SMP" \
-		-display none >/dev/null 2>&1 || die "cannot dump the virt dtb"
+		-nodefaults -display none >"$d/dumpdtb.log" 2>&1 ||
+		die "cannot dump the virt dtb: $(cat "$d/dumpdtb.log")"
 	"$top/devicetree/vm/make-vm-dtb.sh" "$d/base.dtb" "$d/vm.dtb" >"$d/dtb.log" 2>&1 ||
 		die "make-vm-dtb.sh failed: $(cat "$d/dtb.log")"
 
@@ -177,11 +190,15 @@ for k in "$@"; do
 	truncate -s 64M "$d/out.img"
 	echo "vm-test $k: booting $ZT_KVER (console: build/vm/$k/console.log)"
 	timeout -k 10 "$QEMU_TIMEOUT" qemu-system-arm -M virt -cpu cortex-a15 -m 512 -smp "$QEMU_SMP" \
-		-kernel "$d/root/boot/vmlinuz-$ZT_KVER" -initrd "$d/initrd.gz" -dtb "$d/vm.dtb" \
+		-nodefaults -kernel "$d/root/boot/vmlinuz-$ZT_KVER" -initrd "$d/initrd.gz" -dtb "$d/vm.dtb" \
 		-append "console=ttyAMA0 cma=128M panic=-1 loglevel=6 zt.kernel=$k" \
 		-drive file="$d/out.img",if=none,format=raw,id=out -device virtio-blk-device,drive=out \
-		-display none -monitor none -serial file:"$d/console.log" -no-reboot
+		-display none -monitor none -serial file:"$d/console.log" -no-reboot 2>"$d/qemu.log"
 	qrc=$?
+	if [ $qrc -ne 0 ] || [ -s "$d/qemu.log" ]; then
+		echo "vm-test $k: qemu-system-arm said (exit $qrc):" >&2
+		sed 's/^/  /' "$d/qemu.log" >&2
+	fi
 	tar -xf "$d/out.img" -C "$d/results" 2>/dev/null
 	res=$d/results/results
 	if [ ! -s "$res" ]; then
@@ -219,14 +236,10 @@ for k in "$@"; do
 	np=$(grep -c '^RESULT [^ ]* PASS' "$res")
 	nf=$(grep -c '^RESULT [^ ]* FAIL' "$res")
 	comp=$(sed -n 's/^Total for .*: \([0-9]*\), Succeeded: \([0-9]*\), Failed: \([0-9]*\), Warnings: \([0-9]*\)/\1 tests, \3 failed, \4 warnings/p' "$d/results/compliance.total" 2>/dev/null)
-	compe=$(sed -n 's/^Total for .*: \([0-9]*\), Succeeded: \([0-9]*\), Failed: \([0-9]*\), Warnings: \([0-9]*\)/\1 tests, \3 failed, \4 warnings/p' "$d/results/compliance-dmabuf.total" 2>/dev/null)
-	# a failure accepted as a known old-v4l-utils one is named in the summary
-	if grep -q 'known old-v4l-utils' "$res"; then
-		comp="$comp (known: v4l-utils $(sed -n 's/^v4l2-compliance \([0-9.]*\),.*/\1/p' "$d/results/compliance.log" | head -n 1) checks create_bufs max_num_buffers of kernel 6.8+ as reserved)"
-	fi
+	compv=$(sed -n 's/^v4l2-compliance \([0-9.]*\).*/\1/p' "$d/results/compliance.log" 2>/dev/null | head -n 1)
 	t=$(($(date +%s) - t0))
 	if [ "$nf" -eq 0 ] && [ "$np" -gt 0 ]; then verdict=PASS; else verdict=FAIL; fail=1; fi
-	summary+=("vm-test $k ($ZT_KVER): $verdict, $np passed, $nf failed; v4l2-compliance -s: ${comp:-none}; -s -e vivid: ${compe:-none}; ${t}s")
+	summary+=("vm-test $k ($ZT_KVER): $verdict, $np passed, $nf failed; v4l2-compliance ${compv:-?} -s -e vivid: ${comp:-none}; ${t}s")
 done
 printf '%s\n' "${summary[@]}"
 exit $fail

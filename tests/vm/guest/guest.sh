@@ -68,43 +68,32 @@ cma_free() {
 CMA0=$(cma_free)
 
 # --- v4l2-compliance ---
-# Failures that come only from Debian's v4l-utils (1.22) being older than
-# the kernel, each with its reason. They are reported, never hidden: the
-# result line names them, and any other failure fails the check.
-#  - 6.8 turned v4l2_create_buffers.reserved[0] into max_num_buffers, which
-#    the kernel fills in; v4l2-compliance 1.22 still requires it to be 0.
-KNOWN_OLD_UTILS='v4l2-test-buffers.cpp([0-9]*): check_0(crbufs.reserved, sizeof(crbufs.reserved))'
-KNOWN_REASON="v4l-utils $(v4l2-compliance --version 2>/dev/null | sed -n 's/^v4l2-compliance \([0-9.]*\).*/\1/p' | head -n 1) checks v4l2_create_buffers.max_num_buffers (kernel 6.8+) as reserved"
-compliance() { # name need_no_warnings args...
-	n=$1 nowarn=$2
-	shift 2
+# One pass: -s -e with vivid as the DMABUF exporter runs every test -s runs
+# plus the DMABUF import ones. v4l-utils comes from Debian 13 (pinned in
+# tests/vm/pins.txt) so it knows every field the kernels under test fill in:
+# 0 failures and 0 warnings, no exceptions.
+compliance() { # name args...
+	n=$1
+	shift
 	timeout 600 v4l2-compliance "$@" >$OUT/$n.log 2>&1
 	rc=$?
 	tot=$(grep '^Total for' $OUT/$n.log | tail -n 1)
 	echo "$tot" >$OUT/$n.total
 	fails=$(echo "$tot" | sed -n 's/.*Failed: \([0-9]*\).*/\1/p')
 	warns=$(echo "$tot" | sed -n 's/.*Warnings: \([0-9]*\).*/\1/p')
-	known=0
-	case "$K" in 6.1) ;; *) known=$(grep -c "fail: $KNOWN_OLD_UTILS" $OUT/$n.log) ;; esac
-	other=$(grep 'fail:' $OUT/$n.log | grep -vc "fail: $KNOWN_OLD_UTILS")
+	ver=$(sed -n 's/^v4l2-compliance \([0-9.]*\).*/\1/p' $OUT/$n.log | head -n 1)
 	if [ -z "$fails" ]; then
 		result "$n" FAIL "no totals (rc=$rc): $(tail -n 3 $OUT/$n.log | tr '\n' ' ')"
-	elif [ "$nowarn" = 1 ] && [ "$warns" != 0 ]; then
-		result "$n" FAIL "$tot: $(grep 'warn:' $OUT/$n.log | head -n 5 | tr '\n' ' ')"
-	elif [ "$fails" = 0 ]; then
-		result "$n" PASS "$tot"
-	elif [ "$other" = 0 ] && [ "$fails" -le "$known" ]; then
-		result "$n" PASS "$tot; the $fails failure(s) are known old-v4l-utils ones: $KNOWN_REASON"
+	elif [ "$fails" != 0 ] || [ "$warns" != 0 ] || [ $rc -ne 0 ]; then
+		result "$n" FAIL "v4l2-compliance $ver: $tot (rc=$rc): $(grep -E 'fail:|warn:' $OUT/$n.log | head -n 5 | tr '\n' ' ')"
 	else
-		result "$n" FAIL "$tot: $(grep 'fail:' $OUT/$n.log | head -n 5 | tr '\n' ' ')"
+		result "$n" PASS "v4l2-compliance $ver: $tot"
 	fi
 }
-compliance compliance 1 -d "$DEV" -s
-
 if [ -z "$VIVID" ]; then
-	result compliance-dmabuf FAIL "vivid did not load"
+	result compliance FAIL "vivid did not load: no DMABUF exporter for v4l2-compliance -e"
 else
-	compliance compliance-dmabuf 0 -d "$DEV" -s -e "$VIVID"
+	compliance compliance -d "$DEV" -s -e "$VIVID"
 fi
 
 # --- v4l2-ctl pipeline: planes to files, compared on the host ---

@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# Writes tests/vm/pins.txt: the exact Debian packages (name, architecture,
+# version, suite) the VM bench uses, resolved against the mirror now. The bench
+# itself never resolves anything: it reads pins.txt, downloads exactly those
+# versions and prints them, so a mirror update changes no result without a
+# commit. Run this on purpose (e.g. when fetch.sh reports that a pinned
+# version has left the mirror), review the diff, run make vm-test, commit.
+#
+#   tests/vm/pin.sh            all kernel series and the guest userland
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+top=$(cd "$here/../.." && pwd)
+export ZT_VM_DIR=${ZT_VM_DIR:-$top/build/vm}
+. "$here/apt-suite.sh"
+SERIES=(6.1 6.12)
+# The guest userland, with its run-time dependency closure: from Debian 13,
+# whose v4l-utils (1.30) knows the fields kernels up to 6.12 fill in (Debian
+# 12's 1.22 checks 6.8's max_num_buffers as reserved). busybox-static is the
+# shell; libdrm2 serves the library's guest tests (vgem dumb buffers).
+GUEST_SUITE=trixie
+GUEST_PKGS=(busybox-static v4l-utils libdrm2)
+# What the closure may leave out: only packaging machinery and libraries no
+# guest binary loads (busybox is static; v4l-utils needs none of these).
+GUEST_SKIP='^(debconf|perl-base|dpkg|tar|gcc-1[0-9]-base|libcrypt1|libselinux1|libpcre2.*|libcap2|libzstd1|liblzma5|libbz2-1.0|zlib1g|libmd0|libacl1|libaudit.*|libdb5.3|libpam.*|libsystemd0|liblz4-1|libgcrypt20|libgpg-error0|libdrm-common|libcap-ng0|usrmerge|usr-is-merged|base-files|mawk|debianutils|coreutils|init-system-helpers)$'
+
+policy_ver() { # suite pkg:arch -> candidate version
+	zt_apt "$1" apt-cache policy "$2" | awk '$1 == "Candidate:" { print $2; exit }'
+}
+
+kernel_series() { # series -> pins lines
+	local series=$1 meta
+	case "$series" in
+	6.1) meta=linux-image-armmp ;;
+	6.12) meta=linux-image-6.12-armmp ;;
+	*) echo "pin.sh: unknown kernel series '$series'" >&2; return 2 ;;
+	esac
+	dep_of() { # package:arch regex -> first matching dependency name
+		apt-cache depends "$1" 2>/dev/null |
+			sed -n 's/^ *|\{0,1\}Depends: <\{0,1\}\([^:>]*\).*/\1/p' | grep -E "$2" | head -n1
+	}
+	# the armmp meta-package names the image; the image's headers name their
+	# -common package and their linux-kbuild, which must be the amd64 package
+	# of exactly the headers' version (the headers' scripts link into it)
+	local image kver headers common kbuild pkgver kbvers
+	image=$(dep_of "$meta:armhf" '^linux-image-[0-9]')
+	[ -n "$image" ] || { echo "pin.sh: cannot resolve $meta:armhf (apt-get update? armhf added?)" >&2; return 1; }
+	kver=${image#linux-image-}
+	headers=linux-headers-$kver
+	common=$(dep_of "$headers:armhf" '^linux-headers-.*-common$')
+	kbuild=$(dep_of "$headers:armhf" '^linux-kbuild-')
+	pkgver=$(policy_ver bookworm "$headers:armhf")
+	kbvers=$(apt-cache madison "$kbuild:amd64" 2>/dev/null | awk -F' *[|] *' '{ print $2 }')
+	if [ -z "$common" ] || [ -z "$kbuild" ] || [ -z "$pkgver" ]; then
+		echo "pin.sh: incomplete resolution for $series ($image)" >&2
+		return 1
+	fi
+	if ! grep -qxF "$pkgver" <<<"$kbvers"; then
+		echo "pin.sh: $kbuild has no version $pkgver for amd64 (has: $(echo $kbvers))" >&2
+		return 1
+	fi
+	printf '%-12s %-8s %-9s %-44s %s\n' \
+		"kernel-$series" image bookworm "$image:armhf" "$pkgver" \
+		"kernel-$series" headers bookworm "$headers:armhf" "$pkgver" \
+		"kernel-$series" common bookworm "$common:all" "$(policy_ver bookworm "$common")" \
+		"kernel-$series" kbuild bookworm "$kbuild:amd64" "$pkgver"
+}
+
+guest() {
+	local p
+	zt_apt "$GUEST_SUITE" apt-cache depends --recurse --no-recommends --no-suggests --no-conflicts \
+		--no-breaks --no-replaces --no-enhances --no-pre-depends "${GUEST_PKGS[@]}" 2>/dev/null |
+		sed -n 's/^\([a-z0-9][^ <>:]*\)\(:armhf\)\{0,1\}$/\1/p' | grep -Ev "$GUEST_SKIP" | sort -u |
+		while read -r p; do
+			printf '%-12s %-8s %-9s %-44s %s\n' guest lib "$GUEST_SUITE" "$p:armhf" "$(policy_ver "$GUEST_SUITE" "$p:armhf")"
+		done
+}
+
+out=$here/pins.txt
+{
+	echo "# The exact Debian packages the VM bench uses; written by tests/vm/pin.sh"
+	echo "# ($(date -u +%Y-%m-%d) from $(zt_mirror)), read by resolve.sh, fetch.sh, run.sh"
+	echo "# and scripts/setup.sh. Change it only by running pin.sh and committing."
+	printf '# %-10s %-8s %-9s %-44s %s\n' group role suite package:arch version
+	for s in "${SERIES[@]}"; do kernel_series "$s"; done
+	guest
+} >"$out.tmp"
+if grep -qE ' (\(none\))?$' "$out.tmp"; then
+	echo "pin.sh: some package has no candidate:" >&2
+	grep -E ' (\(none\))?$' "$out.tmp" >&2
+	exit 1
+fi
+mv "$out.tmp" "$out"
+echo "pin.sh: wrote $out ($(grep -vc '^#' "$out") packages)"
