@@ -40,6 +40,9 @@ TEST_PACKAGES=(
   dpkg-dev libglib2.0-dev
   # device tree: dtc and dt-schema (dt-doc-validate, dt-validate)
   device-tree-compiler dt-schema python3-yaml
+  # zynqtag-track: CLI11 (header-only), and for its tests node-mavlink (npm, under
+  # Debian's nodejs) and socat (the serial pseudo-terminal pair)
+  libcli11-dev nodejs socat
 )
 case "$profile" in
 demo) PACKAGES=("${DEMO_PACKAGES[@]}") ;;
@@ -86,6 +89,10 @@ missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# npm: Debian's package, unless the installed nodejs brings its own npm (a
+# nodejs packaged elsewhere conflicts with Debian's npm)
+command -v npm >/dev/null 2>&1 ||
+  dpkg-query -W -f='${Status}' npm 2>/dev/null | grep -q "install ok installed" || missing+=(npm)
 
 if [ ${#missing[@]} -gt 0 ] || [ -n "${NEED_UPDATE:-}" ] || [ ! -d /var/lib/apt/lists ] ||
    { [ "$profile" = test ] && [ -z "$(ls /var/lib/apt/lists/*armhf_Packages* 2>/dev/null)" ]; }; then

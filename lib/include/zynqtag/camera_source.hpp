@@ -31,6 +31,11 @@ struct CaptureConfig {
 struct CaptureFrame {
     int index = -1;  // camera buffer index
     uint32_t sequence = 0;
+    // The buffer's timestamp (VIDIOC_DQBUF), microseconds: CLOCK_MONOTONIC when
+    // monotonic is set (V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC; drivers take it when
+    // the frame's first line arrives or at the end of its exposure).
+    uint64_t timestamp_us = 0;
+    bool monotonic = false;
     bool in_place = false;  // dmabuf holds the luma as a GREY frame
     DmabufFrame dmabuf;     // the luma in the exported buffer (when in_place)
     GrayView luma;          // CPU view of the luma (mapped, or the extracted copy)

@@ -241,6 +241,9 @@ std::optional<CaptureFrame> CaptureSource::dequeue(int timeout_ms) {
     CaptureFrame f;
     f.index = static_cast<int>(b.index);
     f.sequence = b.sequence;
+    f.timestamp_us = static_cast<uint64_t>(b.timestamp.tv_sec) * 1000000u +
+                     static_cast<uint64_t>(b.timestamp.tv_usec);
+    f.monotonic = (b.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
     f.in_place = m.in_place;
     f.dmabuf = DmabufFrame{buf.fd.get(), 0, m.luma_stride, m.cfg.width, m.cfg.height};
     buf.map.begin(DmabufMap::kRead);

@@ -1,0 +1,22 @@
+# zynqtag-track: MAVLink checked by node-mavlink (an independent decoder and
+# serializer from npm, installed into the build tree by `make track-npm`,
+# part of make test's set-up) over UDP from an image sequence, from a video
+# file, and over a serial pseudo-terminal (socat); unit tests of the encoder
+# and the frame conversions; the configuration file's errors.
+if(ZT_CROSS_ARMHF)
+  return()
+endif()
+add_executable(zt-track-make-video make_video.cpp)
+target_link_libraries(zt-track-make-video PRIVATE zt_warnings ${OpenCV_LIBS})
+target_include_directories(zt-track-make-video SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+find_program(ZT_NODE node)
+set(ZT_NODE_MODULES ${CMAKE_BINARY_DIR}/npm/node_modules CACHE PATH "node-mavlink's node_modules (make track-npm)")
+foreach(mode udp serial video)
+  add_test(NAME track.mavlink_${mode}
+    COMMAND ${ZT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mavlink.cjs --mode ${mode}
+            --bin ${CMAKE_BINARY_DIR}/bin --work ${CMAKE_CURRENT_BINARY_DIR}/${mode}
+            --node-modules ${ZT_NODE_MODULES})
+  set_tests_properties(track.mavlink_${mode} PROPERTIES LABELS track TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "[1-9][0-9]* passed, 0 failed")
+endforeach()

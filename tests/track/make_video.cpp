@@ -1,0 +1,42 @@
+// zt-track-make-video OUT.avi FPS PATTERN: an MJPEG AVI from an image
+// sequence (printf pattern, from index 0), with OpenCV's own AVI writer, so
+// zynqtag-track's video path is tested without an external encoder.
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+int main(int argc, char** argv) {
+    if (argc != 4) {
+        std::fprintf(stderr, "usage: zt-track-make-video OUT.avi FPS PATTERN\n");
+        return 2;
+    }
+    cv::VideoWriter w;
+    int n = 0;
+    for (;; ++n) {
+        char name[4096];
+        std::snprintf(name, sizeof name, argv[3], n);
+        cv::Mat g = cv::imread(name, cv::IMREAD_GRAYSCALE);
+        if (g.empty())
+            break;
+        cv::Mat bgr;
+        cv::cvtColor(g, bgr, cv::COLOR_GRAY2BGR);
+        if (!w.isOpened() &&
+            !w.open(argv[1], cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                    std::atof(argv[2]), bgr.size(), true)) {
+            std::fprintf(stderr, "zt-track-make-video: cannot write %s\n", argv[1]);
+            return 1;
+        }
+        w.set(cv::VIDEOWRITER_PROP_QUALITY, 98);
+        w.write(bgr);
+    }
+    if (n == 0) {
+        std::fprintf(stderr, "zt-track-make-video: no image matches %s\n", argv[3]);
+        return 1;
+    }
+    std::printf("%s: %d frames\n", argv[1], n);
+    return 0;
+}
