@@ -905,7 +905,7 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(CLI::Range(0.0, 86400.0));
     app.add_option("--max-frames", o.max_frames, "stop after N processed frames")
-        ->check(CLI::Range(0L, 1L << 40));
+        ->check(CLI::Range(0L, 2000000000L));
     app.add_option("--duration", o.duration_s, "stop after S seconds")->check(CLI::Range(0.0, 1e9));
     app.add_option("--timeout-ms", o.timeout_ms, "longest wait on the camera or the accelerator")
         ->capture_default_str()
