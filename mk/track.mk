@@ -13,4 +13,4 @@ $(TRACK_NPM)/node_modules/.zt-installed: tests/track/npm/package.json tests/trac
 
 track-npm: $(TRACK_NPM)/node_modules/.zt-installed
 
-TEST_PREREQS += track-npm
+TEST_STEPS += track-npm

@@ -14,6 +14,8 @@ profile=${1:-test}
 DEMO_PACKAGES=(
   build-essential cmake pkg-config
   libopencv-dev libapriltag-dev libeigen3-dev libdrm-dev
+  # zynqtag-track's command line (header-only)
+  libcli11-dev
 )
 TEST_PACKAGES=(
   # host tests
@@ -40,9 +42,9 @@ TEST_PACKAGES=(
   dpkg-dev libglib2.0-dev
   # device tree: dtc and dt-schema (dt-doc-validate, dt-validate)
   device-tree-compiler dt-schema python3-yaml
-  # zynqtag-track: CLI11 (header-only), and for its tests node-mavlink (npm, under
-  # Debian's nodejs) and socat (the serial pseudo-terminal pair)
-  libcli11-dev nodejs socat
+  # zynqtag-track's tests: node-mavlink (npm, under Debian's nodejs) and socat
+  # (the serial pseudo-terminal pair)
+  nodejs socat
 )
 case "$profile" in
 demo) PACKAGES=("${DEMO_PACKAGES[@]}") ;;
@@ -91,7 +93,7 @@ for p in "${PACKAGES[@]}"; do
 done
 # npm: Debian's package, unless the installed nodejs brings its own npm (a
 # nodejs packaged elsewhere conflicts with Debian's npm)
-command -v npm >/dev/null 2>&1 ||
+[ "$profile" != test ] || command -v npm >/dev/null 2>&1 ||
   dpkg-query -W -f='${Status}' npm 2>/dev/null | grep -q "install ok installed" || missing+=(npm)
 
 if [ ${#missing[@]} -gt 0 ] || [ -n "${NEED_UPDATE:-}" ] || [ ! -d /var/lib/apt/lists ] ||
