@@ -21,9 +21,9 @@ add_executable(zt_test_accel_no_alloc test_no_alloc.cpp)
 target_link_libraries(zt_test_accel_no_alloc PRIVATE zynqtag zt_warnings)
 add_test(NAME accel.no_heap_allocation_steady_state COMMAND zt_test_accel_no_alloc)
 
-# The benchmark runs (CPU here; the V4L2 rows appear where the device is).
+# The benchmark runs (CPU here; the V4L2 rows appear where the device is): its
+# exit status and its JSON rows both count (bench_runs.cmake).
 if(TARGET zynqtag-bench)
-  add_test(NAME accel.bench_runs COMMAND zynqtag-bench accel --rounds 3 --json)
-  set_tests_properties(accel.bench_runs PROPERTIES
-    PASS_REGULAR_EXPRESSION "\"name\": \"cpu sync\".*\"name\": \"cpu pipelined\"")
+  add_test(NAME accel.bench_runs COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:zynqtag-bench>
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_runs.cmake)
 endif()

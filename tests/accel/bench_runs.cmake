@@ -1,0 +1,36 @@
+# accel.bench_runs: zynqtag-bench accel --json must exit 0 and print one valid
+# JSON report with the CPU backend's sync and pipelined rows, each with a
+# positive fps and latency. Fails on a non-zero exit (a crash included), on
+# output that is not JSON, and on a missing row or column.
+#   cmake -DBENCH=path/to/zynqtag-bench -P bench_runs.cmake
+execute_process(COMMAND ${BENCH} accel --rounds 3 --json
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message("${out}${err}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "zynqtag-bench accel exited with '${rc}'")
+endif()
+string(JSON mode ERROR_VARIABLE jerr GET "${out}" mode)
+if(jerr OR NOT mode STREQUAL "accel")
+  message(FATAL_ERROR "not an accel JSON report: ${jerr}")
+endif()
+string(JSON nrows LENGTH "${out}" rows)
+foreach(want "cpu sync" "cpu pipelined")
+  set(found FALSE)
+  math(EXPR last "${nrows} - 1")
+  foreach(i RANGE ${last})
+    string(JSON name GET "${out}" rows ${i} name)
+    if(name STREQUAL want)
+      set(found TRUE)
+      foreach(col fps lat_med_ms)
+        string(JSON v ERROR_VARIABLE jerr GET "${out}" rows ${i} ${col})
+        if(jerr OR NOT v GREATER 0)
+          message(FATAL_ERROR "row '${want}': ${col} is '${v}' ${jerr}")
+        endif()
+      endforeach()
+    endif()
+  endforeach()
+  if(NOT found)
+    message(FATAL_ERROR "no row '${want}' in the report")
+  endif()
+endforeach()
+message("bench_runs: exit 0, cpu sync and cpu pipelined rows present")
