@@ -13,61 +13,87 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Every gradient pair the format can produce: gx, gy in [-4080, 4080].
-TEST(PixelMath, ThetaWithinTenthOfADegreeExhaustive) {
-    double worst = 0;
-    int worst_gx = 0, worst_gy = 0;
+// The independent reference: double-precision atan2 and hypot of the same
+// integer gradient, and the bounds of docs/pixel-pipeline.md ("Accuracy").
+constexpr double kThetaBoundDeg = 0.1;        // the requirement
+constexpr double kThetaDocumentedDeg = 0.01;  // what pixel.h documents
+constexpr double kMagBoundLsb = 1.0;          // docs/pixel-pipeline.md's bound
+constexpr double kMagDocumentedLsb = 0.75;    // what pixel.h documents
+
+// theta's error in units of 65536 per turn, wrapped (the angle wraps).
+double theta_error(uint16_t theta, int32_t gx, int32_t gy) {
+    double exact = std::atan2(double(gy), double(gx)) * 65536.0 / (2 * kPi);
+    if (exact < 0)
+        exact += 65536.0;
+    const double err = std::fabs(theta - exact);
+    return std::fmin(err, 65536.0 - err);
+}
+
+double mag_error(uint16_t mag, int32_t gx, int32_t gy) {
+    return std::fabs(mag - std::hypot(double(gx), double(gy)));
+}
+
+// Every gradient pair the format can produce, gx and gy in [-4080, 4080],
+// through zt_polar (the datapath of every backend), both planes at once.
+TEST(PixelMath, PolarWithinDocumentedBoundsExhaustive) {
+    double worst_t = 0, worst_m = 0;
+    int32_t wt_gx = 0, wt_gy = 0, wm_gx = 0, wm_gy = 0;
+    long rounded = 0, total = 0;
+    uint16_t largest = 0;
     for (int32_t gy = -ZT_GRAD_MAX; gy <= ZT_GRAD_MAX; ++gy) {
         for (int32_t gx = -ZT_GRAD_MAX; gx <= ZT_GRAD_MAX; ++gx) {
-            if (gx == 0 && gy == 0)
+            uint16_t m, t;
+            zt_polar(static_cast<int16_t>(gx), static_cast<int16_t>(gy), &m, &t);
+            ++total;
+            const double em = mag_error(m, gx, gy);
+            if (em > worst_m) {
+                worst_m = em;
+                wm_gx = gx;
+                wm_gy = gy;
+            }
+            rounded += m == static_cast<uint16_t>(std::floor(std::hypot(gx, gy) + 0.5));
+            largest = std::max(largest, m);
+            if (gx == 0 && gy == 0) {
+                EXPECT_EQ(t, 0);
+                EXPECT_EQ(m, 0);
                 continue;
-            const double exact = std::atan2(gy, gx) * 65536.0 / (2 * kPi);
-            double err = std::fabs(zt_theta(gx, gy) - exact);
-            err = std::fmin(err, 65536.0 - err);  // the angle wraps
-            if (err > worst) {
-                worst = err;
-                worst_gx = gx;
-                worst_gy = gy;
+            }
+            const double et = theta_error(t, gx, gy);
+            if (et > worst_t) {
+                worst_t = et;
+                wt_gx = gx;
+                wt_gy = gy;
             }
         }
     }
-    const double worst_deg = worst * 360.0 / 65536.0;
+    const double worst_deg = worst_t * 360.0 / 65536.0;
     std::printf("theta: worst error %.5f deg (%.3f units) at gx=%d gy=%d over %ld pairs\n",
-                worst_deg, worst, worst_gx, worst_gy,
-                static_cast<long>(2 * ZT_GRAD_MAX + 1) * (2 * ZT_GRAD_MAX + 1) - 1);
-    EXPECT_LE(worst_deg, 0.1);   // the requirement
-    EXPECT_LE(worst_deg, 0.01);  // what pixel.h documents
-    EXPECT_EQ(zt_theta(0, 0), 0);
-}
-
-TEST(PixelMath, MagnitudeWithinThreeQuartersOfAnLsbExhaustive) {
-    double worst = 0;
-    long exact_count = 0, total = 0;
-    uint32_t largest = 0;
-    for (int32_t gy = -ZT_GRAD_MAX; gy <= ZT_GRAD_MAX; ++gy) {
-        for (int32_t gx = -ZT_GRAD_MAX; gx <= ZT_GRAD_MAX; ++gx) {
-            const double exact = std::sqrt(double(gx) * gx + double(gy) * gy);
-            const uint16_t m = zt_magnitude(gx, gy);
-            worst = std::fmax(worst, std::fabs(m - exact));
-            exact_count += m == static_cast<uint16_t>(std::floor(exact + 0.5));
-            ++total;
-            largest = m > largest ? m : largest;
-        }
-    }
-    std::printf("magnitude: worst error %.4f LSB; %.3f%% equal to round(sqrt)\n", worst,
-                100.0 * exact_count / total);
-    EXPECT_LE(worst, 0.75);
+                worst_deg, worst_t, wt_gx, wt_gy, total);
+    std::printf("magnitude: worst error %.4f LSB at gx=%d gy=%d; %.3f%% equal to round(hypot)\n",
+                worst_m, wm_gx, wm_gy, 100.0 * rounded / total);
+    EXPECT_EQ(total, long(2 * ZT_GRAD_MAX + 1) * (2 * ZT_GRAD_MAX + 1));
+    EXPECT_LE(worst_deg, kThetaBoundDeg);
+    EXPECT_LE(worst_deg, kThetaDocumentedDeg);
+    EXPECT_LE(worst_m, kMagBoundLsb);
+    EXPECT_LE(worst_m, kMagDocumentedLsb);
     EXPECT_EQ(largest, ZT_MAG_MAX);
 }
 
-TEST(PixelMath, PolarEqualsSeparateFunctions) {
-    for (int32_t gy = -ZT_GRAD_MAX; gy <= ZT_GRAD_MAX; gy += 7)
+// The one-plane forms (the reference backend uses them) against the same
+// reference, on a grid that reaches the corners and both axes.
+TEST(PixelMath, SinglePlaneFormsWithinDocumentedBounds) {
+    double worst_t = 0, worst_m = 0;
+    for (int32_t gy = -ZT_GRAD_MAX; gy <= ZT_GRAD_MAX; gy += 5)
         for (int32_t gx = -ZT_GRAD_MAX; gx <= ZT_GRAD_MAX; gx += 3) {
-            uint16_t m, t;
-            zt_polar(gx, gy, &m, &t);
-            ASSERT_EQ(m, zt_magnitude(gx, gy));
-            ASSERT_EQ(t, zt_theta(gx, gy));
+            const auto x = static_cast<int16_t>(gx), y = static_cast<int16_t>(gy);
+            worst_m = std::fmax(worst_m, mag_error(zt_magnitude(x, y), gx, gy));
+            if (gx != 0 || gy != 0)
+                worst_t = std::fmax(worst_t, theta_error(zt_theta(x, y), gx, gy));
         }
+    EXPECT_LE(worst_t * 360.0 / 65536.0, kThetaDocumentedDeg);
+    EXPECT_LE(worst_m, kMagDocumentedLsb);
+    EXPECT_EQ(zt_magnitude(ZT_GRAD_MAX, ZT_GRAD_MAX), ZT_MAG_MAX);
+    EXPECT_EQ(zt_theta(0, 0), 0);
 }
 
 TEST(PixelMath, ThetaQuadrants) {
