@@ -4,8 +4,11 @@
 // device paths, tests/vm-accel).
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/ioctl.h>
 #include <sys/mman.h>
 #include <unistd.h>
+
+#include <linux/videodev2.h>
 
 #include <cstring>
 #include <random>
@@ -286,17 +289,39 @@ TEST(AccelV4l2OnHost, DiscoveryAndNodeErrorsNameDeviceAndIoctl) {
     EXPECT_NE(acc->description().find("/dev/null: VIDIOC_QUERYCAP"), std::string::npos)
         << acc->description();
     EXPECT_NE(acc->description().find("using cpu"), std::string::npos) << acc->description();
+}
 
-    if (::access("/dev/video0", F_OK) != 0) {
-        c.device.clear();
-        auto a2 = Accelerator::open(c);
-        EXPECT_EQ(a2->kind(), BackendKind::Cpu);
-        EXPECT_NE(a2->description().find("no video device with driver 'zynqtag'"),
-                  std::string::npos)
-            << a2->description();
-        c.backend = BackendKind::V4l2;
-        EXPECT_THROW(Accelerator::open(c), zt::DeviceError);
+// The name of the first /dev/video* node whose driver is zynqtag, or "".
+std::string zynqtag_node() {
+    for (int i = 0; i < 64; ++i) {
+        const std::string path = "/dev/video" + std::to_string(i);
+        const int fd = ::open(path.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
+        if (fd < 0)
+            continue;
+        v4l2_capability cap{};
+        const bool is_zt = ::ioctl(fd, VIDIOC_QUERYCAP, &cap) == 0 &&
+                           std::strcmp(reinterpret_cast<const char*>(cap.driver), "zynqtag") == 0;
+        ::close(fd);
+        if (is_zt)
+            return path;
     }
+    return "";
+}
+
+// Without a zynqtag device (other video devices do not matter) auto falls
+// back to the CPU and says so, and v4l2 refuses.
+TEST(AccelV4l2OnHost, AutoWithoutDeviceFallsBackToCpu) {
+    const std::string node = zynqtag_node();
+    if (!node.empty())
+        GTEST_SKIP() << node << " is a zynqtag device: auto picks it (the VM bench checks that)";
+    AccelConfig c = cpu_config(64, 64);
+    c.backend = BackendKind::Auto;
+    auto a2 = Accelerator::open(c);
+    EXPECT_EQ(a2->kind(), BackendKind::Cpu);
+    EXPECT_NE(a2->description().find("no video device with driver 'zynqtag'"), std::string::npos)
+        << a2->description();
+    c.backend = BackendKind::V4l2;
+    EXPECT_THROW(Accelerator::open(c), zt::DeviceError);
 }
 
 TEST(AccelCpu, OutputOutlivesItsAccelerator) {
@@ -311,10 +336,6 @@ TEST(AccelCpu, OutputOutlivesItsAccelerator) {
 }
 
 TEST(Allocators, MissingDevicesGiveClearErrors) {
-    if (zt::DrmDumbAllocator::find("vgem").empty()) {
-        const std::string m = message_of<zt::DeviceError>([] { zt::DrmDumbAllocator a; });
-        EXPECT_NE(m.find("no DRM device with driver 'vgem'"), std::string::npos) << m;
-    }
     const std::string m2 =
         message_of<zt::DeviceError>([] { zt::DmaHeapAllocator a("no-such-heap"); });
     EXPECT_NE(m2.find("/dev/dma_heap/no-such-heap: open"), std::string::npos) << m2;
@@ -322,6 +343,14 @@ TEST(Allocators, MissingDevicesGiveClearErrors) {
     const std::string m3 = message_of<zt::DeviceError>([] { zt::DrmDumbAllocator a("/dev/null"); });
     EXPECT_NE(m3.find("/dev/null: DRM_IOCTL_VERSION"), std::string::npos) << m3;
     EXPECT_THROW(zt::DmabufMap(-1, 4096, zt::DmabufMap::kRead), zt::DeviceError);
+}
+
+TEST(Allocators, NoVgemGivesClearError) {
+    const std::string vgem = zt::DrmDumbAllocator::find("vgem");
+    if (!vgem.empty())
+        GTEST_SKIP() << vgem << " is a vgem device (the VM bench uses it)";
+    const std::string m = message_of<zt::DeviceError>([] { zt::DrmDumbAllocator a; });
+    EXPECT_NE(m.find("no DRM device with driver 'vgem'"), std::string::npos) << m;
 }
 
 TEST(AccelBackendNames, RoundTrip) {
