@@ -29,3 +29,11 @@ add_test(NAME detect.cli COMMAND ${CMAKE_COMMAND}
   -DDETECT=$<TARGET_FILE:zynqtag-detect> -DRENDER=$<TARGET_FILE:zynqtag-render>
   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
 set_tests_properties(detect.cli PROPERTIES LABELS detect)
+
+# real camera frames (../shared/real) and degraded renders, libapriltag at
+# quad_decimate 1 as the yardstick (tools/render/image_sets.hpp); DISABLED_
+# tests are the detector's known gaps (docs/detector.md)
+add_executable(zt-test-detect-real test_real.cpp)
+target_link_libraries(zt-test-detect-real PRIVATE zynqtag zt_image_sets zt_apriltag_ref zt_warnings
+  GTest::gtest_main)
+gtest_discover_tests(zt-test-detect-real DISCOVERY_TIMEOUT 60 PROPERTIES LABELS detect TIMEOUT 600)

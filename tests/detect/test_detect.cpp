@@ -126,6 +126,7 @@ namespace {
 
 struct SweepResult {
     int scenes = 0, found = 0, found_at = 0, wrong = 0;
+    int both = 0, at_only = 0;  // found by both; by libapriltag and not zynqtag
     double max_err = 0, max_err_at = 0, max_vs_at = 0;
 };
 
@@ -161,10 +162,13 @@ SweepResult sweep(const std::string& fam, const std::vector<double>& sides,
                     r.found_at++;
                     r.max_err_at = std::max(r.max_err_at, corner_err(ah->c, t.corners));
                 }
+                if (ah && !hit)
+                    r.at_only++;
                 if (hit) {
                     r.found++;
                     r.max_err = std::max(r.max_err, corner_err(hit->corners, t.corners));
                     if (ah) {
+                        r.both++;
                         Corners ac;
                         for (int k = 0; k < 4; k++)
                             ac[k] = {ah->c[k][0], ah->c[k][1]};
@@ -182,14 +186,20 @@ SweepResult sweep(const std::string& fam, const std::vector<double>& sides,
                         fam.c_str(), t.id, side, rot, tilt, hit ? "found" : "MISSED", d.size(),
                         ah ? "found" : "missed");
             }
-    // agreement with libapriltag on every tag both found (its own corners are
-    // off by up to ~0.3 px on these renders; zynqtag's by under 0.1)
+    // agreement with libapriltag: every tag it finds, zynqtag finds, and their
+    // corners agree on every tag both found (its own corners are off by up to
+    // ~0.3 px on these renders; zynqtag's by under 0.1). The corner agreement
+    // must rest on tags libapriltag really found: on clean renders of these
+    // sizes it finds at least half of them.
+    EXPECT_EQ(r.at_only, 0) << fam << ": tags libapriltag finds and zynqtag misses";
+    EXPECT_GE(2 * r.both, r.scenes) << fam << ": libapriltag found too few tags to compare with";
     EXPECT_LT(r.max_vs_at, 0.5) << fam;
     std::printf(
         "%-18s scenes %3d  zynqtag found %3d (max corner err %.3f px)  apriltag found %3d (max err "
         "%.3f px)  "
-        "max |zynqtag - apriltag| %.3f px  wrong %d\n",
-        fam.c_str(), r.scenes, r.found, r.max_err, r.found_at, r.max_err_at, r.max_vs_at, r.wrong);
+        "max |zynqtag - apriltag| %.3f px  wrong %d  apriltag only %d\n",
+        fam.c_str(), r.scenes, r.found, r.max_err, r.found_at, r.max_err_at, r.max_vs_at, r.wrong,
+        r.at_only);
     return r;
 }
 

@@ -38,6 +38,7 @@ double side_min(const std::array<std::array<double, 2>, 4>& c) {
 
 struct Tally {
     int tags = 0, found = 0, found_at = 0, wrong = 0, wrong_at = 0;
+    int at_only = 0;  // tags libapriltag finds and zynqtag misses (any size)
     double err_sum = 0, err_max = 0, err_at_sum = 0, err_at_max = 0;
     int err_n = 0, err_at_n = 0;
 };
@@ -129,6 +130,14 @@ TEST(DetectRates, RenderedScenesAgainstLibapriltag) {
                         if (a.id == truth.id && std::hypot(a.center[0] - truth.center[0],
                                                            a.center[1] - truth.center[1]) < 5)
                             ah = &a;
+                    if (ah && !hit) {
+                        ty.at_only++;
+                        std::printf(
+                            "  libapriltag finds, zynqtag misses: %s id %d, %s, min side "
+                            "%.1f px, at (%.1f, %.1f)\n",
+                            fam.c_str(), truth.id, kinds[kind], side_min(truth.corners),
+                            truth.center[0], truth.center[1]);
+                    }
                     if (!required)
                         continue;
                     ty.tags++;
@@ -195,23 +204,24 @@ TEST(DetectRates, RenderedScenesAgainstLibapriltag) {
         "\n| scenes (%zu families x 2, 3 tags each) | tags >= 15 px | zynqtag found | apriltag 3 "
         "found | "
         "zynqtag corner err mean / max | apriltag 3 corner err mean / max | false/wrong zynqtag | "
-        "apriltag 3 |\n",
+        "apriltag 3 | libapriltag finds, zynqtag misses |\n",
         fams.size());
-    std::printf("|---|---|---|---|---|---|---|---|\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|\n");
     for (int k = 0; k < 3; k++) {
         const Tally& t = tally[k];
         std::printf(
             "| %s | %d | %d (%.1f %%) | %d (%.1f %%) | %.3f / %.3f px | %.3f / %.3f px | %d | %d "
-            "|\n",
+            "| %d |\n",
             kinds[k], t.tags, t.found, 100.0 * t.found / t.tags, t.found_at,
             100.0 * t.found_at / t.tags, t.err_sum / std::max(1, t.err_n), t.err_max,
-            t.err_at_sum / std::max(1, t.err_at_n), t.err_at_max, t.wrong, t.wrong_at);
+            t.err_at_sum / std::max(1, t.err_at_n), t.err_at_max, t.wrong, t.wrong_at, t.at_only);
     }
-    // clean renders: every tag; with noise or blur: at least as many as
-    // apriltag 3 (both lose a few tagCircle tags there, see docs/detector.md)
+    // clean renders: every tag; with noise or blur: every tag libapriltag finds
+    // (matched to the rendered tag by id and position), whatever its size
     EXPECT_EQ(tally[0].found, tally[0].tags);
     for (int k = 0; k < 3; k++) {
-        EXPECT_GE(tally[k].found, tally[k].found_at) << kinds[k];
+        EXPECT_EQ(tally[k].at_only, 0) << kinds[k] << ": tags libapriltag finds, zynqtag misses";
+        EXPECT_GT(tally[k].found_at, tally[k].tags / 2) << kinds[k] << ": libapriltag found few";
         EXPECT_GE(tally[k].found, tally[k].tags * 9 / 10) << kinds[k];
         EXPECT_EQ(tally[k].wrong, 0) << kinds[k];
     }

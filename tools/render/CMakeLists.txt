@@ -18,12 +18,20 @@ add_library(zt_apriltag_ref STATIC apriltag_ref.cpp)
 target_link_libraries(zt_apriltag_ref PUBLIC zt_render PRIVATE opencv_core opencv_imgproc
   zt_warnings)
 
+# zt_image_sets: the real frames of ../shared/real and the degraded rendered
+# sets, with the matching rules, for `zynqtag-bench real` and tests/detect.
+add_library(zt_image_sets STATIC image_sets.cpp)
+target_link_libraries(zt_image_sets PUBLIC zt_render PRIVATE opencv_core opencv_imgcodecs
+  zt_warnings)
+target_compile_definitions(zt_image_sets PRIVATE
+  ZT_REAL_DIR="${PROJECT_SOURCE_DIR}/../shared/real")
+
 add_library(zt_pose_eval STATIC pose_eval.cpp)
 target_link_libraries(zt_pose_eval PUBLIC zt_apriltag_ref zynqtag
   PRIVATE opencv_core opencv_calib3d zt_warnings)
 
 if(TARGET zynqtag-bench)
-  target_link_libraries(zynqtag-bench PRIVATE zt_pose_eval)
+  target_link_libraries(zynqtag-bench PRIVATE zt_pose_eval zt_image_sets)
 endif()
 if(TARGET zynqtag-bench)
   target_compile_definitions(zynqtag-bench PRIVATE

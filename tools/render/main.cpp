@@ -30,16 +30,24 @@ const char* kUsage =
     "                         vector of the tag in the camera frame (degrees);\n"
     "                         R = 0 faces the camera upright\n"
     "  --margin CELLS         white paper around each tag (default 0)\n"
+    "  --random-tags FAMILY,N,MINPX,MAXPX[,TILT]  N more tags at random, sides MINPX..MAXPX,\n"
+    "                         tilted up to TILT degrees (default 45), apart, in the image\n"
     "Picture:\n"
     "  --supersample S        S x S samples per pixel (default 8)\n"
     "  --background GRAY|FILE background level (default 128) or picture\n"
     "  --black L --white L    levels of the tag cells (default 0, 255)\n"
     "  --clutter N            N random gray squares in the background\n"
     "  --occlude X0,Y0,X1,Y1[,GRAY]  rectangle drawn over everything (repeatable)\n"
+    "  --occlude-sides N[,GRAY]  N bars across each tag's sides, border only (default 255)\n"
+    "  --shadow X0,Y0,X1,Y1[,GAIN]  rectangle whose light is scaled by GAIN (default 0.4)\n"
     "  --gradient GX,GY       illumination gain 1 + GX*(u-W/2)/W + GY*(v-H/2)/H\n"
+    "  --vignette V           gain 1 - V*(r/half diagonal)^2 (0..1)\n"
+    "  --rolling PX           rolling shutter: tags shift PX pixels right from top to bottom\n"
     "  --motion LEN,DEG       linear motion blur (pixels, direction)\n"
-    "  --blur SIGMA           Gaussian blur (pixels)\n"
-    "  --noise SIGMA          additive Gaussian noise (gray levels)\n"
+    "  --blur SIGMA           Gaussian blur, defocus (pixels)\n"
+    "  --noise SIGMA          additive Gaussian noise, read noise (gray levels)\n"
+    "  --shot K               shot noise: variance K * level (gray levels)\n"
+    "  --jpeg Q               JPEG compression at quality Q (1..100)\n"
     "  --seed N               seed for noise and clutter (default 1)\n"
     "  --list-families        print the families and exit\n";
 
@@ -72,7 +80,8 @@ int main(int argc, char** argv) {
         std::string camera;
         int clutter = 0;
         double margin = 0;
-        std::vector<std::string> tag_specs;
+        std::vector<std::string> tag_specs, random_specs;
+        std::vector<double> side_occ;
         for (int i = 1; i < argc; ++i) {
             const std::string a = argv[i];
             auto val = [&]() -> std::string {
@@ -127,6 +136,31 @@ int main(int argc, char** argv) {
                 p.points = {{v[0], v[1]}, {v[2], v[1]}, {v[2], v[3]}, {v[0], v[3]}};
                 p.gray = v.size() == 5 ? v[4] : 90;
                 scene.occluders.push_back(p);
+            } else if (a == "--random-tags") {
+                random_specs.push_back(val());
+            } else if (a == "--occlude-sides") {
+                side_occ = numbers(a, val());
+                if (side_occ.size() > 2 || side_occ[0] < 0)
+                    throw zt::InvalidArgument("--occlude-sides: expected N[,GRAY]");
+            } else if (a == "--shadow") {
+                const auto v = numbers(a, val());
+                if (v.size() != 4 && v.size() != 5)
+                    throw zt::InvalidArgument("--shadow: expected X0,Y0,X1,Y1[,GAIN]");
+                zt::render::Polygon p;
+                p.points = {{v[0], v[1]}, {v[2], v[1]}, {v[2], v[3]}, {v[0], v[3]}};
+                p.gray = v.size() == 5 ? v[4] : 0.4;
+                scene.shadows.push_back(p);
+            } else if (a == "--vignette") {
+                scene.vignette = numbers(a, val()).at(0);
+            } else if (a == "--rolling") {
+                scene.rolling_px = numbers(a, val()).at(0);
+            } else if (a == "--shot") {
+                scene.shot_noise = numbers(a, val()).at(0);
+            } else if (a == "--jpeg") {
+                const double q = numbers(a, val()).at(0);
+                if (q < 1 || q > 100 || q != std::floor(q))
+                    throw zt::InvalidArgument("--jpeg: quality must be an integer 1..100");
+                scene.jpeg_quality = static_cast<int>(q);
             } else if (a == "--gradient") {
                 const auto v = numbers(a, val());
                 if (v.size() != 2)
@@ -182,22 +216,28 @@ int main(int argc, char** argv) {
             t.margin = margin;
             scene.tags.push_back(t);
         }
-        if (clutter > 0) {
-            std::mt19937 rng(scene.seed + 7919u);
-            std::uniform_real_distribution<double> ux(0, W), uy(0, H), us(8, 0.25 * std::min(W, H)),
-                ua(0, kPi), ug(0, 255);
-            for (int k = 0; k < clutter; ++k) {
-                const double cx = ux(rng), cy = uy(rng), s = us(rng), th = ua(rng);
-                zt::render::Polygon p;
-                for (int j = 0; j < 4; ++j) {
-                    const double ang = th + j * kPi / 2;
-                    p.points.push_back({cx + s / std::sqrt(2.0) * std::cos(ang),
-                                        cy + s / std::sqrt(2.0) * std::sin(ang)});
-                }
-                p.gray = ug(rng);
-                scene.clutter.push_back(p);
-            }
+        for (std::size_t k = 0; k < random_specs.size(); ++k) {
+            const std::string& spec = random_specs[k];
+            const std::size_t c1 = spec.find(',');
+            const auto v = c1 == std::string::npos ? std::vector<double>{}
+                                                   : numbers("--random-tags", spec.substr(c1 + 1));
+            if (v.size() != 3 && v.size() != 4)
+                throw zt::InvalidArgument("--random-tags '" + spec +
+                                          "': expected FAMILY,N,MINPX,MAXPX[,TILT]");
+            const int n = static_cast<int>(v[0]);
+            const int placed = zt::render::add_random_tags(
+                scene, spec.substr(0, c1), n, v[1], v[2], v.size() == 4 ? v[3] : 45,
+                scene.seed * 31u + static_cast<uint32_t>(k), {}, margin);
+            if (placed < n)
+                std::fprintf(stderr, "zynqtag-render: placed %d of %d random tags (frame full)\n",
+                             placed, n);
         }
+        if (!side_occ.empty())
+            zt::render::add_side_occluders(scene, static_cast<int>(side_occ[0]),
+                                           side_occ.size() == 2 ? side_occ[1] : 255,
+                                           scene.seed + 104729u);
+        if (clutter > 0)
+            zt::render::add_clutter(scene, clutter, scene.seed);
         const zt::render::Rendered r = zt::render::render(scene);
         zt::render::write_image(out, r.image);
         if (json.empty()) {

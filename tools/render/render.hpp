@@ -66,12 +66,24 @@ struct Scene {
     double black = 0, white = 255;  // levels of the tag's black and white cells
     int supersample = 8;            // S: S x S sub-samples per pixel
 
+    // Rolling shutter: rows are exposed one after the other while the tags
+    // move sideways in the image, so the tags at row v are shifted right by
+    // rolling_px * (v - (H-1)/2) / H (a shear; the ground truth follows it).
+    // Clutter, occluders and the background stay put.
+    double rolling_px = 0;
+
     // Effects, applied in this order after sampling:
+    std::vector<Polygon> shadows;          // gray = gain (0..1) of what lies under it
     double illum_gx = 0, illum_gy = 0;     // gain = 1 + gx*(u-W/2)/W + gy*(v-H/2)/H
+    double vignette = 0;                   // gain 1 - vignette * (r / half diagonal)^2
     double motion_px = 0, motion_deg = 0;  // linear motion blur: length (px), direction
-    double blur_sigma = 0;                 // Gaussian blur, pixels
-    double noise_sigma = 0;                // additive Gaussian noise, gray levels
-    uint32_t seed = 1;                     // for the noise
+    double blur_sigma = 0;                 // Gaussian blur (defocus), pixels
+    // Sensor noise, Gaussian: variance noise_sigma^2 (read noise) + shot_noise * level
+    // (shot noise, level in gray levels: shot_noise = gray levels per photo-electron).
+    double noise_sigma = 0;
+    double shot_noise = 0;
+    uint32_t seed = 1;     // for the noise
+    int jpeg_quality = 0;  // 1..100: the 8-bit image goes through JPEG at this quality
 };
 
 struct TagTruth {
@@ -110,6 +122,29 @@ struct FamilyInfo {
     bool reversed_border = false;
 };
 FamilyInfo family_info(const std::string& name);  // throws InvalidArgument
+
+// Adds `n` tags of `family` at random: sides of min_px..max_px pixels (log-uniform,
+// as a fronto-parallel tag at that distance would have), tilted up to
+// max_tilt_deg about a random axis, spun at random, each wholly inside the
+// image and apart from the others (no overlap of the tags with their margins).
+// Ids are distinct while the family has enough, drawn from `ids` if given.
+// The tags are 0.1 m (TagSpec::size) with `margin` cells of paper. Returns how
+// many were placed (fewer when the frame is full). Deterministic for a seed.
+int add_random_tags(Scene& s, const std::string& family, int n, double min_px, double max_px,
+                    double max_tilt_deg, uint32_t seed, const std::vector<int>& ids = {},
+                    double margin = 1);
+
+// Adds `n` random gray squares (8 px to a quarter of the smaller image side,
+// any angle) to the clutter drawn under the tags (zynqtag-render --clutter).
+void add_clutter(Scene& s, int n, uint32_t seed);
+
+// Adds to every tag of the scene `per_tag` occluders that cross its sides: bars
+// `width_cells` wide, perpendicular to a side chosen at random, at a random place
+// at least 1.5 cells from the corners, reaching from one cell outside the border
+// to the border's inner edge. The side gets a gap; no data cell is covered, so
+// the tag stays decodable. gray: their level (white: glare; dark: a wire).
+void add_side_occluders(Scene& s, int per_tag, double gray, uint32_t seed,
+                        double width_cells = 0.6);
 
 // Ground truth as one JSON object (the zynqtag-render --json format).
 std::string truth_json(const Scene& scene, const Rendered& r, const std::string& image_path);
