@@ -20,3 +20,8 @@ foreach(mode udp serial video)
   set_tests_properties(track.mavlink_${mode} PROPERTIES LABELS track TIMEOUT 300
     PASS_REGULAR_EXPRESSION "[1-9][0-9]* passed, 0 failed")
 endforeach()
+
+add_test(NAME track.config COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_config.sh
+  ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/config)
+set_tests_properties(track.config PROPERTIES LABELS track TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "[1-9][0-9]* passed, 0 failed")

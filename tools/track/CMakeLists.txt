@@ -23,3 +23,9 @@ if(OpenCV_FOUND)
   target_include_directories(zynqtag-track SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()
 install(TARGETS zynqtag-track RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# the boot service and an example configuration (docs/board.md)
+configure_file(zynqtag-track.service.in ${CMAKE_CURRENT_BINARY_DIR}/zynqtag-track.service @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/zynqtag-track.service
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/systemd/system)
+install(FILES track.toml.example DESTINATION ${CMAKE_INSTALL_DATADIR}/zynqtag)

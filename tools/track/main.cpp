@@ -805,22 +805,15 @@ CLI::Validator check(const char* what, F f) {
         what);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-    Options o;
-    CLI::App app{
-        "zynqtag-track: AprilTags from a camera or video file to an autopilot (MAVLink 2) and "
-        "JSON Lines",
-        "zynqtag-track"};
+// Every option; config files take the same names (without the dashes).
+void define(CLI::App& app, Options& o) {
     app.set_version_flag("--version", std::string("zynqtag-track ") + ZT_VERSION);
     app.set_config("--config", "", "configuration file (TOML: key = value, the long option names)");
     app.allow_config_extras(CLI::config_extras_mode::error);
     app.get_formatter()->column_width(34);
 
     app.add_option("--source", o.source,
-                   "camera (/dev/videoN), video file, image, or image sequence (frames/%04d.pgm)")
-        ->required();
+                   "camera (/dev/videoN), video file, image, or image sequence (frames/%04d.pgm)");
     app.add_option("--size", o.size, "camera frame size WxH")
         ->capture_default_str()
         ->check(check("WxH", [](const std::string& v) {
@@ -911,8 +904,50 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(CLI::Range(10, 60000));
     app.add_flag("-q,--quiet", o.quiet, "only errors and the final statistics on stderr");
+}
+
+// A parse error, told as coming from the configuration file when the file
+// alone produces it: "FILE: key KEY: reason".
+std::string explain(const CLI::ParseError& e, const std::string& config) {
+    if (config.empty())
+        return e.what();
+    Options o2;
+    CLI::App app2;
+    define(app2, o2);
+    std::string what;
+    try {
+        const char* argv2[] = {"zynqtag-track", "--config", config.c_str()};
+        app2.parse(3, const_cast<char**>(argv2));
+        return e.what();  // the file parses: the error is on the command line
+    } catch (const CLI::ParseError& e2) {
+        what = e2.what();
+    }
+    static const char kExtra[] = "INI was not able to parse ";
+    if (what.rfind(kExtra, 0) == 0)
+        return config + ": key '" + what.substr(sizeof kExtra - 1) +
+               "': no such option (the keys are the long option names, see --help)";
+    if (what.rfind("--", 0) == 0)
+        return config + ": key " + what.substr(2);
+    return config + ": " + what;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options o;
+    CLI::App app{
+        "zynqtag-track: AprilTags from a camera or video file to an autopilot (MAVLink 2) and "
+        "JSON Lines",
+        "zynqtag-track"};
+    define(app, o);
+    std::string config;
+    for (int i = 1; i + 1 < argc; ++i)
+        if (std::strcmp(argv[i], "--config") == 0)
+            config = argv[i + 1];
     try {
         app.parse(argc, argv);
+        if (o.source.empty())
+            throw CLI::ValidationError("--source", "required: the camera or file to read");
         if (o.camera.empty() && o.calib.empty())
             throw CLI::ValidationError("--camera or --calib",
                                        "the camera is needed for poses (one of them is required)");
@@ -924,7 +959,7 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        std::fprintf(stderr, "zynqtag-track: %s\n", e.what());
+        std::fprintf(stderr, "zynqtag-track: %s\n", explain(e, config).c_str());
         std::fprintf(stderr, "Run with --help for more information.\n");
         return 2;
     }
