@@ -77,40 +77,52 @@ const unsigned kLag = ZT_BLUR_RADIUS;  // lines/columns of the 7-tap window's la
 // Memory side: bursts of 64-bit beats.
 // ---------------------------------------------------------------------------
 
-// One burst per line: ceil(width / 8) beats from src + y * stride.
-void read_frame(const zt_beat_t* src, uint16_t width, uint16_t height, uint32_t stride,
-                hls::stream<zt_beat_t>& out) {
-    const uint32_t beats = (uint32_t{width} + 7) / 8;
-    const uint32_t stride_beats = stride / ZT_HLS_BEAT_BYTES;
-    uint32_t base = 0;
+// Beat index of a plane's first beat: `mem` is bus address 0 (m_axi offset=off),
+// `addr` the plane's bus address, 8-byte aligned (zt_core_args_valid). Line
+// indices are 64-bit: base + b can never wrap inside a frame (at most
+// 2^29 + 2047 x 2^29 + 511), so the accesses of a line are provably consecutive
+// and HLS infers one burst per line.
+inline uint64_t zt_plane_base(uint32_t addr) {
+#pragma HLS INLINE
+    return uint64_t{addr} / ZT_HLS_BEAT_BYTES;
+}
+
+// One burst per line: ceil(width / 8) beats from addr + y * stride.
+void read_frame(const zt_beat_t* mem, uint32_t addr, uint16_t width, uint16_t height,
+                uint32_t stride, hls::stream<zt_beat_t>& out) {
+#pragma HLS INLINE off
+    const uint16_t beats = static_cast<uint16_t>((width + 7u) / 8u);
+    const uint64_t stride_beats = stride / ZT_HLS_BEAT_BYTES;
+    uint64_t base = zt_plane_base(addr);
 READ_LINES:
     for (uint16_t y = 0; y < height; ++y) {
 #pragma HLS LOOP_TRIPCOUNT min = 16 max = 2048 avg = 480
     READ_BEATS:
-        for (uint32_t b = 0; b < beats; ++b) {
+        for (uint16_t b = 0; b < beats; ++b) {
 #pragma HLS PIPELINE II = 1
 #pragma HLS LOOP_TRIPCOUNT min = 2 max = 256 avg = 80
-            out.write(src[base + b]);
+            out.write(mem[base + b]);
         }
         base += stride_beats;
     }
 }
 
-// One burst per line of `beats` beats to dst + y * stride. A disabled plane's
+// One burst per line of `beats` beats to addr + y * stride. A disabled plane's
 // stream is drained without a single memory access.
-void write_plane(hls::stream<zt_beat_t>& in, zt_beat_t* dst, uint16_t height, uint32_t beats,
-                 uint32_t stride, bool enable) {
-    const uint32_t stride_beats = stride / ZT_HLS_BEAT_BYTES;
-    uint32_t base = 0;
+void write_plane(hls::stream<zt_beat_t>& in, zt_beat_t* mem, uint32_t addr, uint16_t height,
+                 uint16_t beats, uint32_t stride, bool enable) {
+#pragma HLS INLINE off
+    const uint64_t stride_beats = stride / ZT_HLS_BEAT_BYTES;
+    uint64_t base = zt_plane_base(addr);
     if (enable) {
     WRITE_LINES:
         for (uint16_t y = 0; y < height; ++y) {
 #pragma HLS LOOP_TRIPCOUNT min = 16 max = 2048 avg = 480
         WRITE_BEATS:
-            for (uint32_t b = 0; b < beats; ++b) {
+            for (uint16_t b = 0; b < beats; ++b) {
 #pragma HLS PIPELINE II = 1
 #pragma HLS LOOP_TRIPCOUNT min = 2 max = 512 avg = 160
-                dst[base + b] = in.read();
+                mem[base + b] = in.read();
             }
             base += stride_beats;
         }
@@ -119,7 +131,7 @@ void write_plane(hls::stream<zt_beat_t>& in, zt_beat_t* dst, uint16_t height, ui
         for (uint16_t y = 0; y < height; ++y) {
 #pragma HLS LOOP_TRIPCOUNT min = 16 max = 2048 avg = 480
         DRAIN_BEATS:
-            for (uint32_t b = 0; b < beats; ++b) {
+            for (uint16_t b = 0; b < beats; ++b) {
 #pragma HLS PIPELINE II = 1
 #pragma HLS LOOP_TRIPCOUNT min = 2 max = 512 avg = 160
                 in.read();
@@ -131,6 +143,7 @@ void write_plane(hls::stream<zt_beat_t>& in, zt_beat_t* dst, uint16_t height, ui
 // Beats to pixels: 8 per beat, the tail of a line's last beat dropped.
 void unpack_pixels(hls::stream<zt_beat_t>& in, uint16_t width, uint32_t pixels,
                    hls::stream<uint8_t>& out) {
+#pragma HLS INLINE off
     uint64_t beat = 0;
     uint16_t x = 0;
 UNPACK:
@@ -169,6 +182,7 @@ void pack_lanes(T value, uint16_t x, uint16_t width, T (&lanes)[kLanes],
 // Blurred plane: B (Q8.4) rounded to 8 bits, 8 pixels per beat.
 void pack_blur(hls::stream<zt_blur_t>& in, uint16_t width, uint32_t pixels,
                hls::stream<zt_beat_t>& out) {
+#pragma HLS INLINE off
     uint8_t lanes[8];
 #pragma HLS ARRAY_PARTITION variable = lanes complete
     uint16_t x = 0;
@@ -185,6 +199,7 @@ PACK_BLUR:
 // Magnitude and theta planes: 16-bit values, 4 per beat.
 void pack_u16(hls::stream<uint16_t>& in, uint16_t width, uint32_t pixels,
               hls::stream<zt_beat_t>& out) {
+#pragma HLS INLINE off
     uint16_t lanes[4];
 #pragma HLS ARRAY_PARTITION variable = lanes complete
     uint16_t x = 0;
@@ -208,6 +223,7 @@ PACK_U16:
 // below the bottom, the newest line (line height-1) is fed in again.
 void blur_vertical(hls::stream<uint8_t>& in, uint16_t width, uint16_t height, uint32_t pixels,
                    uint32_t coef01, uint32_t coef23, hls::stream<zt_pass_t>& out) {
+#pragma HLS INLINE off
     uint8_t lines[ZT_BLUR_TAPS - 1][ZT_HLS_MAX_WIDTH];
 #pragma HLS ARRAY_PARTITION variable = lines complete dim = 1
 #pragma HLS BIND_STORAGE variable = lines type = ram_s2p impl = bram
@@ -264,6 +280,7 @@ VBLUR:
 // the end the last value is shifted in again.
 void blur_horizontal(hls::stream<zt_pass_t>& in, uint16_t width, uint16_t height, uint32_t pixels,
                      uint32_t coef01, uint32_t coef23, hls::stream<zt_blur_t>& out) {
+#pragma HLS INLINE off
     int16_t window[ZT_BLUR_TAPS] = {};
 #pragma HLS ARRAY_PARTITION variable = window complete
     const zt_blur_coefs k = zt_core_unpack_coefs(coef01, coef23);
@@ -295,6 +312,7 @@ HBLUR:
 // the last column is repeated.
 void gradient_window(hls::stream<zt_blur_t>& in, uint16_t width, uint16_t height, uint32_t pixels,
                      hls::stream<zt_blur_t>& blurred, hls::stream<zt_grad_t>& grad) {
+#pragma HLS INLINE off
     uint16_t lines[2][ZT_HLS_MAX_WIDTH];
 #pragma HLS ARRAY_PARTITION variable = lines complete dim = 1
 #pragma HLS BIND_STORAGE variable = lines type = ram_s2p impl = bram
@@ -308,7 +326,7 @@ void gradient_window(hls::stream<zt_blur_t>& in, uint16_t width, uint16_t height
 GRAD:
     for (uint32_t i = 0; i < total; ++i) {
 #pragma HLS PIPELINE II = 1
-#pragma HLS LOOP_TRIPCOUNT min = 289 max = 4198401 avg = 308481
+#pragma HLS LOOP_TRIPCOUNT min = 289 max = 4198401 avg = 308321
         uint16_t col[3];
 #pragma HLS ARRAY_PARTITION variable = col complete
         if (c < width) {
@@ -353,6 +371,7 @@ GRAD:
 // per clock; no division, no tables.
 void polar_stage(hls::stream<zt_grad_t>& in, uint32_t pixels, hls::stream<uint16_t>& mag_out,
                  hls::stream<uint16_t>& theta_out) {
+#pragma HLS INLINE off
 POLAR:
     for (uint32_t i = 0; i < pixels; ++i) {
 #pragma HLS PIPELINE II = 1
@@ -368,8 +387,9 @@ POLAR:
 #ifndef __SYNTHESIS__
 // Host check: after a frame every FIFO is empty, else a producer and its
 // consumer disagree on the element count (a hang or a stale value in hardware).
+// (Non-const: Xilinx's hls::stream declares empty() and size() non-const.)
 template <class T>
-void expect_drained(const hls::stream<T>& s, const char* name) {
+void expect_drained(hls::stream<T>& s, const char* name) {
     if (!s.empty())
         throw std::logic_error(std::string("zt_core: stream ") + name + " holds " +
                                std::to_string(s.size()) + " elements after the frame");
@@ -379,8 +399,10 @@ void expect_drained(const hls::stream<T>& s, const char* name) {
 void zt_core_dataflow(uint16_t width, uint16_t height, uint32_t pixels, uint32_t src_stride,
                       uint32_t blur_stride, uint32_t mag_stride, uint32_t theta_stride,
                       uint32_t coef01, uint32_t coef23, bool blur_on, bool mag_on, bool theta_on,
-                      uint32_t beats_u8, uint32_t beats_u16, const zt_beat_t* src, zt_beat_t* blur,
+                      uint16_t beats_u8, uint16_t beats_u16, uint32_t src_addr, uint32_t blur_addr,
+                      uint32_t mag_addr, uint32_t theta_addr, const zt_beat_t* src, zt_beat_t* blur,
                       zt_beat_t* mag, zt_beat_t* theta) {
+#pragma HLS INLINE off
 #pragma HLS DATAFLOW
     hls::stream<zt_beat_t> src_beats("src_beats");
     hls::stream<uint8_t> gray("gray");
@@ -405,7 +427,7 @@ void zt_core_dataflow(uint16_t width, uint16_t height, uint32_t pixels, uint32_t
 #pragma HLS STREAM variable = mag_beats depth = 32
 #pragma HLS STREAM variable = theta_beats depth = 32
 
-    ZT_PROCESS(read_frame(src, width, height, src_stride, src_beats));
+    ZT_PROCESS(read_frame(src, src_addr, width, height, src_stride, src_beats));
     ZT_PROCESS(unpack_pixels(src_beats, width, pixels, gray));
     ZT_PROCESS(blur_vertical(gray, width, height, pixels, coef01, coef23, vsums));
     ZT_PROCESS(blur_horizontal(vsums, width, height, pixels, coef01, coef23, blurred));
@@ -414,9 +436,10 @@ void zt_core_dataflow(uint16_t width, uint16_t height, uint32_t pixels, uint32_t
     ZT_PROCESS(polar_stage(grad, pixels, mag_values, theta_values));
     ZT_PROCESS(pack_u16(mag_values, width, pixels, mag_beats));
     ZT_PROCESS(pack_u16(theta_values, width, pixels, theta_beats));
-    ZT_PROCESS(write_plane(blur_beats, blur, height, beats_u8, blur_stride, blur_on));
-    ZT_PROCESS(write_plane(mag_beats, mag, height, beats_u16, mag_stride, mag_on));
-    ZT_PROCESS(write_plane(theta_beats, theta, height, beats_u16, theta_stride, theta_on));
+    ZT_PROCESS(write_plane(blur_beats, blur, blur_addr, height, beats_u8, blur_stride, blur_on));
+    ZT_PROCESS(write_plane(mag_beats, mag, mag_addr, height, beats_u16, mag_stride, mag_on));
+    ZT_PROCESS(
+        write_plane(theta_beats, theta, theta_addr, height, beats_u16, theta_stride, theta_on));
     ZT_DATAFLOW_JOIN();
 
 #ifndef __SYNTHESIS__
@@ -436,17 +459,23 @@ void zt_core_dataflow(uint16_t width, uint16_t height, uint32_t pixels, uint32_t
 
 }  // namespace
 
-// Top function. Every argument is pinned to its offset in include/zynqtag/regs.h
-// (checked by tests/hls/regmap_check.cpp); pointers are 32-bit (run_hls.tcl sets
-// config_interface -m_axi_addr64=false), so each argument takes one 8-byte slot.
-// `ident` and `version` are output scalars on s_axilite (no m_axi): each is a
-// read-only data register with its ap_vld control register 4 bytes above.
+// Top function. Every register argument is pinned to its offset in
+// include/zynqtag/regs.h (checked by tests/hls/regmap_check.cpp), one 32-bit
+// value per 8-byte slot.
+//  - The plane addresses are plain scalar arguments (SRC_ADDR..THETA_ADDR), and
+//    the four m_axi ports have no offset register (offset=off: each port's
+//    base is bus address 0, 32-bit addresses by config_interface
+//    -m_axi_addr64=false). So the core sees every address and refuses one that
+//    is not 8-byte aligned, as it refuses any other bad argument.
+//  - `ident` and `version` are output scalars on s_axilite (no m_axi): each is
+//    a read-only data register with its ap_vld control register 4 bytes above.
 // Four m_axi bundles, one per plane: in a DATAFLOW region each adapter belongs
 // to one process, and each writer keeps its own bursts in flight; the block
-// design merges them onto S_AXI_HP0 with one AXI SmartConnect.
+// design (hls/vivado/zt_bd.tcl) takes them onto the PS7's HP ports.
 void zt_core(uint32_t width, uint32_t height, uint32_t src_stride, uint32_t blur_stride,
              uint32_t mag_stride, uint32_t theta_stride, uint32_t coef01, uint32_t coef23,
-             uint32_t planes, const zt_beat_t* src, zt_beat_t* blur, zt_beat_t* mag,
+             uint32_t planes, uint32_t src_addr, uint32_t blur_addr, uint32_t mag_addr,
+             uint32_t theta_addr, const zt_beat_t* src, zt_beat_t* blur, zt_beat_t* mag,
              zt_beat_t* theta, uint32_t* ident, uint32_t* version) {
 #pragma HLS INTERFACE mode = ap_ctrl_hs port = return
 #pragma HLS INTERFACE mode = s_axilite port = return bundle = control
@@ -459,23 +488,23 @@ void zt_core(uint32_t width, uint32_t height, uint32_t src_stride, uint32_t blur
 #pragma HLS INTERFACE mode = s_axilite port = coef01 bundle = control offset = 0x40
 #pragma HLS INTERFACE mode = s_axilite port = coef23 bundle = control offset = 0x48
 #pragma HLS INTERFACE mode = s_axilite port = planes bundle = control offset = 0x50
-#pragma HLS INTERFACE mode = s_axilite port = src bundle = control offset = 0x58
-#pragma HLS INTERFACE mode = s_axilite port = blur bundle = control offset = 0x60
-#pragma HLS INTERFACE mode = s_axilite port = mag bundle = control offset = 0x68
-#pragma HLS INTERFACE mode = s_axilite port = theta bundle = control offset = 0x70
+#pragma HLS INTERFACE mode = s_axilite port = src_addr bundle = control offset = 0x58
+#pragma HLS INTERFACE mode = s_axilite port = blur_addr bundle = control offset = 0x60
+#pragma HLS INTERFACE mode = s_axilite port = mag_addr bundle = control offset = 0x68
+#pragma HLS INTERFACE mode = s_axilite port = theta_addr bundle = control offset = 0x70
 #pragma HLS INTERFACE mode = s_axilite port = ident bundle = control offset = 0x78
 #pragma HLS INTERFACE mode = s_axilite port = version bundle = control offset = 0x80
     // clang-format off
-#pragma HLS INTERFACE mode = m_axi port = src bundle = gmem_src offset = slave depth = 65536 \
+#pragma HLS INTERFACE mode = m_axi port = src bundle = gmem_src offset = off depth = 65536 \
     max_read_burst_length = 16 num_read_outstanding = 8 \
     max_write_burst_length = 2 num_write_outstanding = 1
-#pragma HLS INTERFACE mode = m_axi port = blur bundle = gmem_blur offset = slave depth = 65536 \
+#pragma HLS INTERFACE mode = m_axi port = blur bundle = gmem_blur offset = off depth = 65536 \
     max_write_burst_length = 16 num_write_outstanding = 8 \
     max_read_burst_length = 2 num_read_outstanding = 1
-#pragma HLS INTERFACE mode = m_axi port = mag bundle = gmem_mag offset = slave depth = 65536 \
+#pragma HLS INTERFACE mode = m_axi port = mag bundle = gmem_mag offset = off depth = 65536 \
     max_write_burst_length = 16 num_write_outstanding = 8 \
     max_read_burst_length = 2 num_read_outstanding = 1
-#pragma HLS INTERFACE mode = m_axi port = theta bundle = gmem_theta offset = slave depth = 65536 \
+#pragma HLS INTERFACE mode = m_axi port = theta bundle = gmem_theta offset = off depth = 65536 \
     max_write_burst_length = 16 num_write_outstanding = 8 \
     max_read_burst_length = 2 num_read_outstanding = 1
     // clang-format on
@@ -485,14 +514,18 @@ void zt_core(uint32_t width, uint32_t height, uint32_t src_stride, uint32_t blur
     *ident = ZT_IDENT_VALUE;
     *version = ZT_VERSION_VALUE;
     if (!zt_core_args_valid(width, height, src_stride, blur_stride, mag_stride, theta_stride,
-                            coef01, coef23, planes))
+                            coef01, coef23, planes, src_addr, blur_addr, mag_addr, theta_addr))
         return;
     // The one multiplication of the run-time sizes; every loop bound derives from
-    // it by additions.
-    const uint32_t pixels = width * height;
+    // it by additions. Width and height are at most 2048 here, so it is a 12 x 12
+    // bit product (one DSP48E1, 25 x 18), not a 32 x 32 one (three).
+    const ap_uint<12> w12 = width, h12 = height;
+    const uint32_t pixels = w12.to_uint() * h12.to_uint();
     zt_core_dataflow(static_cast<uint16_t>(width), static_cast<uint16_t>(height), pixels,
                      src_stride, blur_stride, mag_stride, theta_stride, coef01, coef23,
                      (planes & ZT_REG_PLANES_BLUR) != 0, (planes & ZT_REG_PLANES_MAG) != 0,
-                     (planes & ZT_REG_PLANES_THETA) != 0, zt_core_line_bytes(width, 1) / 8,
-                     zt_core_line_bytes(width, 2) / 8, src, blur, mag, theta);
+                     (planes & ZT_REG_PLANES_THETA) != 0,
+                     static_cast<uint16_t>(zt_core_line_bytes(width, 1) / 8),
+                     static_cast<uint16_t>(zt_core_line_bytes(width, 2) / 8), src_addr, blur_addr,
+                     mag_addr, theta_addr, src, blur, mag, theta);
 }

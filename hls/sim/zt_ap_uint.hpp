@@ -1,38 +1,127 @@
 // Project-written stand-in for Xilinx's ap_uint<W> (ap_int.h), used only when the
 // Xilinx headers are absent, so the core's C simulation builds with plain g++.
 //
-// It covers exactly what hls/zt_core.cpp uses: construction from any integer
-// (truncated to W bits, as ap_uint does), implicit conversion to the smallest
-// native unsigned type that holds W bits (as ap_uint's conversion operator does),
-// to_uint() and to_uint64(). Storage is that native type, so sizeof(ap_uint<64>)
-// is 8 and a std::vector<ap_uint<64>> is a plain array of 64-bit beats.
+// It declares a subset of the members of Xilinx's C simulation model (include/
+// ap_int.h and ap_int_base.h of Xilinx/HLS_arbitrary_Precision_Types,
+// Apache-2.0), each with Xilinx's signature and constness:
+//  - ap_uint(); template <int W2> ap_uint(const ap_uint<W2>&); one implicit
+//    constructor per C integer type (bool, char, signed char, unsigned char,
+//    short, unsigned short, int, unsigned int, long, unsigned long, ap_slong,
+//    ap_ulong), each keeping the low W bits;
+//  - operator RetType() const, RetType being the smallest of unsigned char
+//    (W <= 8), unsigned short (<= 16), unsigned long (<= 32) and ap_ulong;
+//  - unsigned to_uint() const and ap_ulong to_uint64() const.
+// Code that needs more does not compile here. Arithmetic, logic, shift and
+// comparison operators are deleted: Xilinx's ap_uint defines its own, with
+// widened results, which the conversion to RetType would otherwise silently
+// replace by C's arithmetic. Storage is one native unsigned integer, so
+// sizeof(ap_uint<64>) is 8 (as with Xilinx's model) and a vector of 64-bit beats
+// is a plain array. tests/hls/hls_decls_probe.cpp records and compares the
+// declarations.
 #pragma once
 
 #include <cstdint>
 #include <type_traits>
 
+typedef signed long long ap_slong;
+typedef unsigned long long ap_ulong;
+
+namespace zt_ap {
+
+// Xilinx's retval<(W + 7) / 8, false>::Type.
+template <int kBytes>
+struct RetType {
+    typedef ap_ulong type;
+};
+template <>
+struct RetType<1> {
+    typedef unsigned char type;
+};
+template <>
+struct RetType<2> {
+    typedef unsigned short type;
+};
+template <>
+struct RetType<3> {
+    typedef unsigned long type;
+};
+template <>
+struct RetType<4> {
+    typedef unsigned long type;
+};
+
+}  // namespace zt_ap
+
 template <int W>
-class ap_uint {
+struct ap_uint {
     static_assert(W >= 1 && W <= 64, "the stand-in covers 1..64 bits");
+    typedef typename zt_ap::RetType<(W + 7) / 8>::type RetType;
 
-  public:
-    using native_type = std::conditional_t<
-        (W <= 8), uint8_t,
-        std::conditional_t<(W <= 16), uint16_t, std::conditional_t<(W <= 32), uint32_t, uint64_t>>>;
-    static constexpr uint64_t kMask = W == 64 ? ~uint64_t{0} : (uint64_t{1} << W) - 1;
-
-    constexpr ap_uint() : v_(0) {}
-    template <class T, std::enable_if_t<std::is_integral<T>::value, int> = 0>
-    constexpr ap_uint(T v)  // NOLINT(google-explicit-constructor): as ap_uint
-        : v_(static_cast<native_type>(static_cast<uint64_t>(v) & kMask)) {}
+    ap_uint() : v_(0) {}
     template <int W2>
-    constexpr ap_uint(const ap_uint<W2>& o)  // NOLINT(google-explicit-constructor)
-        : ap_uint(o.to_uint64()) {}
+    ap_uint(const ap_uint<W2>& op)  // NOLINT(google-explicit-constructor): as Xilinx's
+        : v_(keep(op.to_uint64())) {}
 
-    constexpr operator native_type() const { return v_; }  // NOLINT: as ap_uint
-    constexpr uint32_t to_uint() const { return static_cast<uint32_t>(v_); }
-    constexpr uint64_t to_uint64() const { return v_; }
+#define ZT_AP_UINT_CTOR(TYPE) \
+    ap_uint(TYPE val) : v_(keep(static_cast<ap_ulong>(val))) {}  // NOLINT: as Xilinx's
+    ZT_AP_UINT_CTOR(bool)
+    ZT_AP_UINT_CTOR(char)
+    ZT_AP_UINT_CTOR(signed char)
+    ZT_AP_UINT_CTOR(unsigned char)
+    ZT_AP_UINT_CTOR(short)
+    ZT_AP_UINT_CTOR(unsigned short)
+    ZT_AP_UINT_CTOR(int)
+    ZT_AP_UINT_CTOR(unsigned int)
+    ZT_AP_UINT_CTOR(long)
+    ZT_AP_UINT_CTOR(unsigned long)
+    ZT_AP_UINT_CTOR(ap_slong)
+    ZT_AP_UINT_CTOR(ap_ulong)
+#undef ZT_AP_UINT_CTOR
+
+    operator RetType() const {
+        return static_cast<RetType>(v_);
+    }  // NOLINT: as Xilinx's
+    unsigned to_uint() const {
+        return static_cast<unsigned>(v_);
+    }
+    ap_ulong to_uint64() const {
+        return v_;
+    }
 
   private:
-    native_type v_;
+    static ap_ulong keep(ap_ulong v) {
+        return W == 64 ? v : v & ((ap_ulong{1} << (W % 64)) - 1);
+    }
+    typedef typename std::conditional<
+        (W <= 8), uint8_t,
+        typename std::conditional<
+            (W <= 16), uint16_t,
+            typename std::conditional<(W <= 32), uint32_t, uint64_t>::type>::type>::type Storage;
+    Storage v_;
 };
+
+// No operators: see the top of this file.
+#define ZT_AP_UINT_NO_OPERATOR(OP)                          \
+    template <int W, class T>                               \
+    void operator OP(const ap_uint<W>&, const T&) = delete; \
+    template <int W, class T>                               \
+    void operator OP(const T&, const ap_uint<W>&) = delete; \
+    template <int W, int W2>                                \
+    void operator OP(const ap_uint<W>&, const ap_uint<W2>&) = delete;
+ZT_AP_UINT_NO_OPERATOR(+)
+ZT_AP_UINT_NO_OPERATOR(-)
+ZT_AP_UINT_NO_OPERATOR(*)
+ZT_AP_UINT_NO_OPERATOR(/)
+ZT_AP_UINT_NO_OPERATOR(%)
+ZT_AP_UINT_NO_OPERATOR(&)
+ZT_AP_UINT_NO_OPERATOR(|)
+ZT_AP_UINT_NO_OPERATOR(^)
+ZT_AP_UINT_NO_OPERATOR(<<)
+ZT_AP_UINT_NO_OPERATOR(>>)
+ZT_AP_UINT_NO_OPERATOR(<)
+ZT_AP_UINT_NO_OPERATOR(>)
+ZT_AP_UINT_NO_OPERATOR(<=)
+ZT_AP_UINT_NO_OPERATOR(>=)
+ZT_AP_UINT_NO_OPERATOR(==)
+ZT_AP_UINT_NO_OPERATOR(!=)
+#undef ZT_AP_UINT_NO_OPERATOR

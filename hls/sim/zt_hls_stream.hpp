@@ -1,11 +1,24 @@
 // Project-written stand-in for Xilinx's hls::stream<T> (hls_stream.h), used only
 // when the Xilinx headers are absent, so the core's C simulation builds with g++.
 //
+// Its public members are those of Xilinx's C simulation model (include/
+// hls_stream.h of Xilinx/HLS_arbitrary_Precision_Types, Apache-2.0), with the
+// same signatures and constness: stream() and stream(const std::string);
+// copying private (here deleted); a virtual destructor; bool empty() and
+// size_t size() non-const; bool full() const; T read() and void read(T&);
+// void write(const T&); bool read_nb(T&); bool write_nb(const T&); void
+// operator>>(T&) and void operator<<(const T&). Nothing else is public, so
+// code that builds here builds against Xilinx's header
+// (tests/hls/hls_decls_probe.cpp records and compares the declarations).
+//
 // Two ways to run a DATAFLOW region (zt_sim::config().threaded):
 //  - sequential (the default, as Vitis's csim): the processes run one after
-//    the other, so a stream is unbounded and holds a whole frame. Reading an
-//    empty stream is a design error (a producer that writes fewer elements
-//    than its consumer reads, which hangs the hardware): it throws.
+//    the other, so a stream is unbounded and holds a whole frame. A read of an
+//    empty stream does what Xilinx's model does: it prints a warning on
+//    std::cout and returns T(). It is a design error (a producer that writes
+//    fewer elements than its consumer reads, which hangs the hardware), so the
+//    stand-in also counts it (zt_sim::empty_reads()), and the testbench fails
+//    the case. A stream destroyed with data left warns as Xilinx's does.
 //  - threaded: each process (ZT_PROCESS in hls/zt_core.cpp) runs in its own
 //    thread and every stream is bounded to the depth its STREAM pragma gives
 //    (zt_sim::config().depths, by stream name), blocking as a hardware FIFO
@@ -21,6 +34,7 @@
 #include <deque>
 #include <exception>
 #include <functional>
+#include <iostream>
 #include <map>
 #include <mutex>
 #include <set>
@@ -30,6 +44,18 @@
 #include <vector>
 
 namespace zt_sim {
+
+// Reads of an empty stream in sequential mode since the last reset.
+inline std::size_t& empty_read_count() {
+    static std::size_t n = 0;
+    return n;
+}
+inline std::size_t empty_reads() {
+    return empty_read_count();
+}
+inline void reset_empty_reads() {
+    empty_read_count() = 0;
+}
 
 struct Config {
     bool threaded = false;
@@ -171,6 +197,9 @@ class Region {
 class StreamBase {
   public:
     virtual ~StreamBase() = default;
+
+  private:
+    friend class Region;
     virtual std::string state() const = 0;  // called with the region's lock held
 };
 
@@ -197,11 +226,11 @@ inline void join() {
 
 namespace hls {
 
-template <class T>
-class stream : public zt_sim::StreamBase {
+template <typename T>
+class stream : private zt_sim::StreamBase {
   public:
-    stream() : stream("(unnamed)") {}
-    explicit stream(const char* name) : name_(name) {
+    stream() : stream(std::string("hls_stream")) {}
+    stream(const std::string name) : name_(name) {  // NOLINT: as Xilinx declares it
         const zt_sim::Config& c = zt_sim::config();
         if (c.threaded) {
             auto it = c.depths.find(name_);
@@ -212,30 +241,33 @@ class stream : public zt_sim::StreamBase {
             zt_sim::Region::get().add(this);
         }
     }
-    ~stream() override {
-        if (depth_)
-            zt_sim::Region::get().remove(this);
-    }
     stream(const stream&) = delete;
     stream& operator=(const stream&) = delete;
 
-    void write(const T& v) {
-        if (!depth_) {
-            q_.push_back(v);
-            return;
-        }
-        zt_sim::Region& r = zt_sim::Region::get();
-        std::unique_lock<std::mutex> lk(r.mutex());
-        r.block(lk, [this] { return q_.size() < depth_; });
-        q_.push_back(v);
-        r.wake();
+    void operator>>(T& rdata) { read(rdata); }
+    void operator<<(const T& wdata) { write(wdata); }
+
+    ~stream() override {
+        if (depth_)
+            zt_sim::Region::get().remove(this);
+        if (!q_.empty())
+            std::cout << "WARNING: hls::stream '" << name_ << "' destroyed with " << q_.size()
+                      << " element(s) left (the RTL would hang or see stale data)" << std::endl;
     }
+
+    bool empty() { return q_.empty(); }
+    bool full() const { return depth_ && q_.size() >= depth_; }
+
+    void read(T& head) { head = read(); }
     T read() {
         if (!depth_) {
             if (q_.empty()) {
-                throw std::logic_error("hls::stream '" + name_ +
-                                       "' read while empty: its producer wrote fewer elements "
-                                       "than its consumer reads (a deadlock in hardware)");
+                ++zt_sim::empty_read_count();
+                std::cout << "WARNING: hls::stream '" << name_
+                          << "' read while empty: its producer wrote fewer elements than its "
+                             "consumer reads (the RTL would hang)"
+                          << std::endl;
+                return T();
             }
             T v = q_.front();
             q_.pop_front();
@@ -249,18 +281,54 @@ class stream : public zt_sim::StreamBase {
         r.wake();
         return v;
     }
-    void operator<<(const T& v) { write(v); }
-    void operator>>(T& v) { v = read(); }
-    bool empty() const { return q_.empty(); }
-    bool full() const { return depth_ && q_.size() >= depth_; }
-    std::size_t size() const { return q_.size(); }
-    const std::string& name() const { return name_; }
 
+    void write(const T& tail) {
+        if (!depth_) {
+            q_.push_back(tail);
+            return;
+        }
+        zt_sim::Region& r = zt_sim::Region::get();
+        std::unique_lock<std::mutex> lk(r.mutex());
+        r.block(lk, [this] { return q_.size() < depth_; });
+        q_.push_back(tail);
+        r.wake();
+    }
+
+    // Non-blocking: as Xilinx's, read_nb of an empty stream sets T() and
+    // returns false; write_nb into a full (threaded-mode) FIFO returns false.
+    bool read_nb(T& head) {
+        std::unique_lock<std::mutex> lk;
+        if (depth_)
+            lk = std::unique_lock<std::mutex>(zt_sim::Region::get().mutex());
+        if (q_.empty()) {
+            head = T();
+            return false;
+        }
+        head = q_.front();
+        q_.pop_front();
+        if (depth_)
+            zt_sim::Region::get().wake();
+        return true;
+    }
+    bool write_nb(const T& tail) {
+        std::unique_lock<std::mutex> lk;
+        if (depth_)
+            lk = std::unique_lock<std::mutex>(zt_sim::Region::get().mutex());
+        if (depth_ && q_.size() >= depth_)
+            return false;
+        q_.push_back(tail);
+        if (depth_)
+            zt_sim::Region::get().wake();
+        return true;
+    }
+
+    std::size_t size() { return q_.size(); }
+
+  private:
     std::string state() const override {
         return name_ + "=" + std::to_string(q_.size()) + "/" + std::to_string(depth_);
     }
 
-  private:
     std::deque<T> q_;
     std::string name_;
     std::size_t depth_ = 0;  // 0: sequential mode, unbounded

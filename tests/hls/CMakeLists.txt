@@ -30,11 +30,19 @@ set_target_properties(zt_hls_core_cxx14 PROPERTIES CXX_STANDARD 14)
 target_include_directories(zt_hls_core_cxx14 PRIVATE ${PROJECT_SOURCE_DIR}/hls)
 target_link_libraries(zt_hls_core_cxx14 PRIVATE zt_shared zt_warnings zt_hls_pragmas)
 
+# The testbench is C++14, as Vitis HLS's csim compiles it; it reaches the C++17
+# reference and renderer only through tb_bridge.hpp (tb_bridge.cpp is C++17).
+add_library(zt_hls_tb_bridge STATIC tb_bridge.cpp)
+target_include_directories(zt_hls_tb_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(zt_hls_tb_bridge PUBLIC zt_shared PRIVATE zynqtag zt_render zt_warnings)
+target_compile_definitions(zt_hls_tb_bridge PUBLIC ZT_TB_RENDER=1)
+
 add_executable(zt_hls_csim zt_core_tb.cpp)
-target_link_libraries(zt_hls_csim PRIVATE zt_hls_core zynqtag zt_render apriltag::apriltag
+set_target_properties(zt_hls_csim PROPERTIES CXX_STANDARD 14 CXX_EXTENSIONS OFF)
+target_link_libraries(zt_hls_csim PRIVATE zt_hls_core zt_hls_tb_bridge apriltag::apriltag
                       zt_warnings zt_hls_pragmas)
 target_compile_options(zt_hls_csim PRIVATE -O2)
-target_compile_definitions(zt_hls_csim PRIVATE ZT_TB_RENDER=1
+target_compile_definitions(zt_hls_csim PRIVATE
                            ZT_HLS_SOURCE="${PROJECT_SOURCE_DIR}/hls/zt_core.cpp")
 
 # Two entries so ctest -j2 runs the two 2048x2048 frames beside the rest.
@@ -53,6 +61,60 @@ add_test(NAME hls.csim_fifo_depth_1
           --only "planes 5 canary" --only "impulses")
 set_tests_properties(hls.csim hls.csim_max_frame hls.csim_cosim_set hls.csim_threaded
   hls.csim_threaded_640x480 hls.csim_fifo_depth_1 PROPERTIES LABELS hls TIMEOUT 900)
+
+# The stand-ins declare what Xilinx's C simulation headers declare: the probe
+# prints every observable declaration and behaviour; its output must equal
+# hls_decls.expected, the same facts written down from Xilinx's open-source
+# hls_stream.h, ap_int.h and ap_int_base.h (Xilinx/HLS_arbitrary_Precision_Types).
+add_executable(zt_hls_decls_standins hls_decls_probe.cpp)
+set_target_properties(zt_hls_decls_standins PROPERTIES CXX_STANDARD 14 CXX_EXTENSIONS OFF)
+target_include_directories(zt_hls_decls_standins PRIVATE ${PROJECT_SOURCE_DIR}/hls)
+target_compile_definitions(zt_hls_decls_standins PRIVATE ZT_PROBE_STANDINS=1)
+target_link_libraries(zt_hls_decls_standins PRIVATE zt_warnings)
+add_test(NAME hls.standins_declare_as_xilinx
+  COMMAND ${CMAKE_COMMAND} -DPROBE=$<TARGET_FILE:zt_hls_decls_standins>
+          -DEXPECTED=${CMAKE_CURRENT_SOURCE_DIR}/hls_decls.expected
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/hls_decls_standins.txt
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_probe.cmake)
+set_tests_properties(hls.standins_declare_as_xilinx PROPERTIES LABELS hls TIMEOUT 60)
+
+# With Xilinx's own headers ($XILINX_HLS/include from a Vitis HLS installation,
+# or ZT_XILINX_HLS_INCLUDE=<a checkout of Xilinx/HLS_arbitrary_Precision_Types>/
+# include): the probe again, whose output must equal the same record, and the
+# whole C simulation built against those headers instead of the stand-ins.
+set(ZT_XILINX_HLS_INCLUDE "" CACHE PATH
+    "Xilinx's hls_stream.h and ap_int.h (default: $XILINX_HLS/include when set)")
+if(NOT ZT_XILINX_HLS_INCLUDE AND DEFINED ENV{XILINX_HLS})
+  set(ZT_XILINX_HLS_INCLUDE "$ENV{XILINX_HLS}/include")
+endif()
+if(ZT_XILINX_HLS_INCLUDE AND EXISTS "${ZT_XILINX_HLS_INCLUDE}/hls_stream.h")
+  # Xilinx's headers are third-party code: included as system headers, so the
+  # project's warning flags apply to the project's code only.
+  add_executable(zt_hls_decls_xilinx hls_decls_probe.cpp)
+  set_target_properties(zt_hls_decls_xilinx PROPERTIES CXX_STANDARD 14 CXX_EXTENSIONS OFF)
+  target_include_directories(zt_hls_decls_xilinx SYSTEM PRIVATE ${ZT_XILINX_HLS_INCLUDE})
+  target_link_libraries(zt_hls_decls_xilinx PRIVATE zt_warnings)
+  add_test(NAME hls.xilinx_headers_declare_as_recorded
+    COMMAND ${CMAKE_COMMAND} -DPROBE=$<TARGET_FILE:zt_hls_decls_xilinx>
+            -DEXPECTED=${CMAKE_CURRENT_SOURCE_DIR}/hls_decls.expected
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/hls_decls_xilinx.txt
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_probe.cmake)
+
+  add_executable(zt_hls_csim_xilinx zt_core_tb.cpp ${PROJECT_SOURCE_DIR}/hls/zt_core.cpp)
+  set_target_properties(zt_hls_csim_xilinx PROPERTIES CXX_STANDARD 14 CXX_EXTENSIONS OFF)
+  target_include_directories(zt_hls_csim_xilinx SYSTEM BEFORE PRIVATE ${ZT_XILINX_HLS_INCLUDE})
+  target_include_directories(zt_hls_csim_xilinx PRIVATE ${PROJECT_SOURCE_DIR}/hls)
+  target_link_libraries(zt_hls_csim_xilinx PRIVATE zt_shared zt_hls_tb_bridge
+                        apriltag::apriltag zt_warnings zt_hls_pragmas)
+  target_compile_options(zt_hls_csim_xilinx PRIVATE -O2)
+  add_test(NAME hls.csim_xilinx_headers COMMAND zt_hls_csim_xilinx --skip max)
+  set_tests_properties(hls.xilinx_headers_declare_as_recorded hls.csim_xilinx_headers
+    PROPERTIES LABELS hls TIMEOUT 900)
+else()
+  add_test(NAME hls.csim_xilinx_headers COMMAND ${CMAKE_COMMAND} -E echo
+    "Xilinx's headers are not installed (XILINX_HLS unset, ZT_XILINX_HLS_INCLUDE empty): skipped")
+  set_tests_properties(hls.csim_xilinx_headers PROPERTIES LABELS hls DISABLED TRUE)
+endif()
 
 # The stand-ins behave as the Xilinx types in what the core relies on.
 add_executable(zt_hls_standin_test standin_test.cpp)
@@ -88,8 +150,10 @@ set_tests_properties(hls.regmap hls.regmap_selftest hls.regmap_catches_altered_c
 find_program(ZT_TCLSH NAMES tclsh tclsh8.6)
 if(ZT_TCLSH)
   add_test(NAME hls.tcl_flow_dry_run
-    COMMAND ${ZT_TCLSH} ${CMAKE_CURRENT_SOURCE_DIR}/tcl_flow_check.tcl ${PROJECT_SOURCE_DIR}
-            ${CMAKE_CURRENT_BINARY_DIR}/tcl_flow)
+    COMMAND ${CMAKE_COMMAND} -DTCLSH=${ZT_TCLSH} -DCXX=${CMAKE_CXX_COMPILER}
+            -DCC=${CMAKE_C_COMPILER} -DROOT=${PROJECT_SOURCE_DIR}
+            -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/tcl_flow_check.cmake)
 else()
   add_test(NAME hls.tcl_flow_dry_run
     COMMAND ${CMAKE_COMMAND} -E echo "tclsh not found: scripts/setup.sh must install tcl")

@@ -6,10 +6,12 @@
 //    bundle "control", with an explicit offset= (the default layout would
 //    follow argument order and silently move registers);
 //  - each offset equals the regs.h register of that argument, by one naming
-//    rule: pointer (m_axi) argument `p` <-> ZT_REG_<P>_ADDR, scalar `s` <->
-//    ZT_REG_<S>, output scalar (a pointer on s_axilite only) `o` <-> ZT_REG_<O>
-//    with its ap_vld control register ZT_REG_<O>_CTRL 4 bytes above, where
-//    Vitis HLS puts it;
+//    rule: scalar `s` <-> ZT_REG_<S>, output scalar (a pointer on s_axilite
+//    only) `o` <-> ZT_REG_<O> with its ap_vld control register
+//    ZT_REG_<O>_CTRL 4 bytes above, where Vitis HLS puts it;
+//  - every memory (m_axi) argument `p` has offset=off and no register: its
+//    plane's address is the scalar argument `p_addr` (so ZT_REG_P_ADDR), which
+//    the core itself can check;
 //  - every argument register regs.h defines (a hex offset in 0x10..ZT_REG_SPAN)
 //    is claimed by exactly one argument; offsets are 8-byte aligned and unique;
 //  - ZT_REG_SPAN is the end of the last argument's 8-byte slot, no more, no less;
@@ -203,6 +205,27 @@ std::vector<std::string> check(const std::string& hls, const std::string& regs,
     unsigned long end = 0;                       // end of the last argument's slot
     for (const auto& param : params) {
         const std::string& name = param.name;
+        if (maxi.count(name)) {
+            // A memory port: no register of its own (m_axi offset=off, base
+            // address 0); its plane's address is the scalar argument <p>_addr,
+            // which the core sees and checks.
+            const Pragma& m = *maxi[name].front();
+            if (!m.kv.count("offset") || m.kv.at("offset") != "off")
+                errs.push_back("m_axi argument '" + name +
+                               "' must have offset=off: with an offset register the core "
+                               "never sees the address and cannot check it");
+            if (axil.count(name))
+                errs.push_back("m_axi argument '" + name +
+                               "' also has an s_axilite register (its address is " + name +
+                               "_addr)");
+            const auto addr = std::find_if(params.begin(), params.end(), [&](const Param& q) {
+                return q.name == name + "_addr" && !q.pointer;
+            });
+            if (addr == params.end())
+                errs.push_back("m_axi argument '" + name + "' has no address argument '" + name +
+                               "_addr'");
+            continue;
+        }
         if (!axil.count(name)) {
             errs.push_back("argument '" + name + "' has no s_axilite pragma");
             continue;
@@ -225,13 +248,8 @@ std::vector<std::string> check(const std::string& hls, const std::string& regs,
             errs.push_back("argument '" + name + "': cannot read offset=" + p.kv.at("offset"));
             continue;
         }
-        const bool pointer = maxi.count(name) != 0;
-        const bool output = param.pointer && !pointer;  // a pointer to a scalar on s_axilite
-        if (pointer && (!maxi[name].front()->kv.count("offset") ||
-                        maxi[name].front()->kv.at("offset") != "slave"))
-            errs.push_back("pointer argument '" + name +
-                           "' must take its address from a register (m_axi offset=slave)");
-        const std::string reg = "ZT_REG_" + upper(name) + (pointer ? "_ADDR" : "");
+        const bool output = param.pointer;  // a pointer to a scalar on s_axilite only
+        const std::string reg = "ZT_REG_" + upper(name);
         end = std::max(end, off + 8);
         if (off % 8 != 0)
             errs.push_back("argument '" + name + "' at " + hex(off) + " is not 8-byte aligned");
@@ -340,8 +358,8 @@ int self_test(const std::string& hls, const std::string& regs, const std::string
          "(port = src_stride bundle = control offset = )0x20([\\s\\S]*port = blur_stride bundle "
          "= control offset = )0x28",
          "$010x28$020x20"},
-        {"a pointer's offset moved onto another register", 0,
-         "(port = theta bundle = control offset = )0x70", "$010x68"},
+        {"an address moved onto another register", 0,
+         "(port = theta_addr bundle = control offset = )0x70", "$010x68"},
         {"an argument's pragma removed", 0,
          "#pragma HLS INTERFACE mode = s_axilite port = coef23[^\\n]*\\n", ""},
         {"an argument's explicit offset removed", 0,
@@ -352,8 +370,12 @@ int self_test(const std::string& hls, const std::string& regs, const std::string
          "$01uint32_t extra, "},
         {"the block protocol changed", 0, "mode = ap_ctrl_hs port = return",
          "mode = ap_ctrl_chain port = return"},
-        {"a pointer made a plain input", 0, "(port = src bundle = gmem_src offset = )slave",
-         "$01direct"},
+        {"a memory port given an offset register", 0, "(port = src bundle = gmem_src offset = )off",
+         "$01slave"},
+        {"a memory port also on s_axilite", 0,
+         "(#pragma HLS INTERFACE mode = s_axilite port = theta_addr)",
+         "#pragma HLS INTERFACE mode = s_axilite port = theta bundle = control offset = 0x88\n$01"},
+        {"a plane's address argument dropped", 0, "uint32_t mag_addr,\\s*", ""},
         {"a register moved in regs.h", 1, "(#define ZT_REG_MAG_ADDR\\s+)0x68", "$010x78"},
         {"a register added to regs.h", 1, "(#define ZT_REG_SPAN)",
          "#define ZT_REG_EXTRA 0x74\n$01"},
@@ -368,7 +390,7 @@ int self_test(const std::string& hls, const std::string& regs, const std::string
          "(#define ZT_REG_IDENT_CTRL\\s+)0x7c", "$010x74"},
         {"an output made an m_axi pointer", 0,
          "(#pragma HLS INTERFACE mode = s_axilite port = version[^\\n]*\\n)",
-         "$01#pragma HLS INTERFACE mode = m_axi port = version bundle = gmem_v offset = slave\n"},
+         "$01#pragma HLS INTERFACE mode = m_axi port = version bundle = gmem_v offset = off\n"},
         {"the handshake block moved", 1, "(#define ZT_REG_ISR\\s+)0x0c", "$010x10"},
         {"64-bit addresses", 2, "-m_axi_addr64=false", "-m_axi_addr64=true"},
     };

@@ -25,11 +25,14 @@ TEST(ApUint, TruncatesToWidthOnConstruction) {
     EXPECT_EQ(ap_uint<12>(ap_uint<18>(0x12345)).to_uint(), 0x345u);
 }
 
-TEST(ApUint, ConvertsToTheSmallestNativeType) {
-    static_assert(std::is_same_v<ap_uint<8>::native_type, uint8_t>);
-    static_assert(std::is_same_v<ap_uint<12>::native_type, uint16_t>);
-    static_assert(std::is_same_v<ap_uint<18>::native_type, uint32_t>);
-    static_assert(std::is_same_v<ap_uint<64>::native_type, uint64_t>);
+TEST(ApUint, ConvertsToXilinxsRetType) {
+    // ap_int_base's RetType: retval<(W + 7) / 8, false>::Type.
+    static_assert(std::is_same_v<ap_uint<8>::RetType, unsigned char>);
+    static_assert(std::is_same_v<ap_uint<12>::RetType, unsigned short>);
+    static_assert(std::is_same_v<ap_uint<18>::RetType, unsigned long>);
+    static_assert(std::is_same_v<ap_uint<32>::RetType, unsigned long>);
+    static_assert(std::is_same_v<ap_uint<33>::RetType, unsigned long long>);
+    static_assert(std::is_same_v<ap_uint<64>::RetType, unsigned long long>);
     const ap_uint<18> v(200000);
     const uint32_t n = v;  // implicit, as ap_uint's conversion operator
     EXPECT_EQ(n, 200000u);
@@ -53,15 +56,35 @@ TEST(Stream, IsFirstInFirstOut) {
     EXPECT_TRUE(s.empty());
 }
 
-TEST(Stream, ReadingEmptyThrowsAndNamesTheStream) {
+// As Xilinx's model: a warning on std::cout and T(); the stand-in counts it too.
+TEST(Stream, ReadingEmptyWarnsReturnsDefaultAndIsCounted) {
+    zt_sim::reset_empty_reads();
     hls::stream<uint8_t> s("gray");
-    try {
-        s.read();
-        FAIL() << "read of an empty stream returned";
-    } catch (const std::logic_error& e) {
-        EXPECT_NE(std::string(e.what()).find("'gray'"), std::string::npos) << e.what();
-    }
+    s.write(7);
+    EXPECT_EQ(s.read(), 7);
+    testing::internal::CaptureStdout();
+    const uint8_t v = s.read();
+    const std::string said = testing::internal::GetCapturedStdout();
+    EXPECT_EQ(v, 0);
+    EXPECT_NE(said.find("WARNING"), std::string::npos) << said;
+    EXPECT_NE(said.find("'gray'"), std::string::npos) << said;
+    EXPECT_EQ(zt_sim::empty_reads(), 1u);
+    uint8_t w = 9;
+    EXPECT_FALSE(s.read_nb(w));
+    EXPECT_EQ(w, 0);
+    EXPECT_EQ(zt_sim::empty_reads(), 1u);  // read_nb is not a blocking read
+    zt_sim::reset_empty_reads();
 }
+
+// Arithmetic on a stand-in ap_uint does not compile (Xilinx's widens results).
+template <class A, class B, class = void>
+struct can_add : std::false_type {};
+template <class A, class B>
+struct can_add<A, B, decltype(void(std::declval<A>() + std::declval<B>()))> : std::true_type {};
+static_assert(!can_add<ap_uint<12>, int>::value, "ap_uint + int must not compile");
+static_assert(!can_add<int, ap_uint<12>>::value, "int + ap_uint must not compile");
+static_assert(!can_add<ap_uint<12>, ap_uint<14>>::value, "ap_uint + ap_uint must not compile");
+static_assert(can_add<unsigned, int>::value, "the trait itself works");
 
 // Linked against the stand-ins, the core runs: a refused frame (width 8 < 16)
 // touches no memory (hls.csim covers every other behaviour).
@@ -70,7 +93,7 @@ TEST(Core, RefusedFrameTouchesNothing) {
     for (auto& b : out)
         b = zt_beat_t(uint64_t{0xa5a5a5a5a5a5a5a5});
     uint32_t ident = 0, version = 0;
-    zt_core(8, 8, 8, 8, 16, 16, 1024, 0, ZT_REG_PLANES_ALL, src, out, out, out, &ident,
+    zt_core(8, 8, 8, 8, 16, 16, 1024, 0, ZT_REG_PLANES_ALL, 0, 0, 0, 0, src, out, out, out, &ident,
             &version);  // width 8
     for (const auto& b : out)
         EXPECT_EQ(b.to_uint64(), uint64_t{0xa5a5a5a5a5a5a5a5});

@@ -7,15 +7,21 @@
 # M_AXI_GP0 at 0x43C00000, all masters on a 64-bit S_AXI_HP0, the interrupt on
 # IRQ_F2P, FCLK_CLK0 as the only clock, one HP master per m_axi bundle of the
 # HLS source, and bitstream names that match the device-tree overlays.
+# It also reads hls/zt_core.cpp for what the source states for synthesis:
+# inlining (set_directive_inline for exactly the pixel.h functions the core
+# calls, listed in PIXEL_CALLS by tests/hls/pixel_calls.sh from the compiled
+# core; INLINE off in every DATAFLOW process) and the LOOP_TRIPCOUNTs (each
+# equal to its loop's trip count at the smallest, largest and typical frame).
 # It cannot prove the tools accept every option: that needs Vitis and Vivado.
 #
-#   tclsh tcl_flow_check.tcl ROOT WORKDIR
-if {$argc != 2} {
-    puts stderr "usage: tclsh tcl_flow_check.tcl ROOT WORKDIR"
+#   tclsh tcl_flow_check.tcl ROOT WORKDIR PIXEL_CALLS
+if {$argc != 3} {
+    puts stderr "usage: tclsh tcl_flow_check.tcl ROOT WORKDIR PIXEL_CALLS"
     exit 2
 }
 set root [file normalize [lindex $argv 0]]
 set work [file normalize [lindex $argv 1]]
+set pixel_calls_file [lindex $argv 2]
 file delete -force $work
 file mkdir $work
 
@@ -68,7 +74,7 @@ proc has_call {calls cmd} { expr {[llength [calls_of $calls $cmd]] > 0} }
 # ---------------------------------------------------------------------------
 set hls_stubs {open_project set_top add_files open_solution set_part create_clock
     set_clock_uncertainty config_interface config_dataflow config_export csim_design
-    csynth_design cosim_design export_design}
+    csynth_design cosim_design export_design set_directive_inline}
 set run_hls [file join $root hls run_hls.tcl]
 
 set c [dry_run $run_hls [list ZT_OUT $work/hls-default] $hls_stubs]
@@ -96,12 +102,38 @@ foreach a [calls_of $c add_files] {
     if {[lindex $a 1] eq "-tb" && [string match "*zt_core_tb.cpp" [lindex $a 2]]} { set tb_added 1 }
 }
 check {$tb_added} "the csim testbench is tests/hls/zt_core_tb.cpp"
+set tb_std ""
+foreach a [calls_of $c add_files] {
+    if {[lindex $a 1] eq "-tb" && [string match "*zt_core_tb.cpp" [lindex $a 2]]} {
+        regexp -- {-std=(\S+)} [lindex $a 4] -> tb_std
+    }
+}
+check {$tb_std eq "c++14"} "the testbench is compiled as C++14, as Vitis's csim does (got $tb_std)"
+
+# Inlining: set_directive_inline for exactly the pixel.h functions the core calls.
+set fh [open $pixel_calls_file]
+set pixel_calls [lsort -unique [split [string trim [read $fh]]]]
+close $fh
+set inlined {}
+set not_plain {}
+foreach d [calls_of $c set_directive_inline] {
+    if {[llength $d] != 2} { lappend not_plain $d }
+    lappend inlined [lindex $d end]
+}
+set inlined [lsort -unique $inlined]
+check {[llength $pixel_calls] >= 10} "the core calls [llength $pixel_calls] pixel.h functions"
+check {$inlined eq $pixel_calls} \
+    "set_directive_inline for exactly the pixel.h functions the core calls (missing:\
+     [lmap f $pixel_calls {expr {$f in $inlined ? [continue] : $f}}], extra:\
+     [lmap f $inlined {expr {$f in $pixel_calls ? [continue] : $f}}])"
+check {[llength $not_plain] == 0} "every pixel.h function is inlined plainly (not off, not recursive): $not_plain"
 
 set c [dry_run $run_hls [list ZT_OUT $work/hls-black ZT_BOARD black ZT_CLOCK_MHZ 150 CSIM 0 \
     COSIM 1 EXPORT 0] $hls_stubs]
 check {[lindex [calls_of $c set_part] 0 1] eq "xc7z020clg400-3"} "ZT_BOARD=black: part xc7z020clg400-3"
 set period [lindex [calls_of $c create_clock] 0 2]
-check {abs($period - 1000.0 / 150) < 1e-3} "ZT_CLOCK_MHZ=150: period 6.667 ns, got $period"
+check {abs($period - 7.0) < 1e-6} \
+    "ZT_CLOCK_MHZ=150: synthesized for the 1000/7 = 142.86 MHz FCLK0 really runs at (7 ns), got $period"
 check {![has_call $c csim_design] && ![has_call $c export_design] && [has_call $c cosim_design]} \
     "CSIM=0 EXPORT=0 COSIM=1 switch the steps"
 check {[string match "*--quick*" [join [calls_of $c cosim_design]]]} \
@@ -149,6 +181,48 @@ set src [string map [list "\\\n" " "] $src]
 set bundles {}
 foreach {- b} [regexp -all -inline {mode\s*=\s*m_axi[^\n]*?bundle\s*=\s*(\w+)} $src] { lappend bundles $b }
 check {[llength $bundles] == 4} "the HLS top has 4 m_axi bundles: $bundles"
+
+# Every DATAFLOW process (a ZT_PROCESS call) and the region itself stay
+# functions of their own: INLINE off first thing in the body.
+set processes [lsort -unique [concat zt_core_dataflow \
+    [lmap {- f} [regexp -all -inline {ZT_PROCESS\(\s*(\w+)\(} $src] {set f}]]]
+set inline_off {}
+foreach f $processes {
+    set re [format {void\s+%s\s*\([^)]*\)\s*\{\s*#pragma\s+HLS\s+INLINE\s+off} $f]
+    if {[regexp $re $src]} {
+        lappend inline_off $f
+    }
+}
+check {[llength $processes] >= 10} "the DATAFLOW region has [llength $processes] functions: $processes"
+check {$inline_off eq $processes} \
+    "INLINE off in every DATAFLOW process (missing: [lmap f $processes {expr {$f in $inline_off ? [continue] : $f}}])"
+
+# LOOP_TRIPCOUNT of each loop = its trip count at the smallest (16x16), largest
+# (2048x2048) and typical (640x480) frame.
+proc trips {label w h} {
+    switch -- $label {
+        READ_LINES - WRITE_LINES - DRAIN_LINES { return $h }
+        READ_BEATS { return [expr {($w + 7) / 8}] }
+        UNPACK - PACK_BLUR - PACK_U16 - POLAR { return [expr {$w * $h}] }
+        VBLUR { return [expr {($h + 3) * $w}] }
+        HBLUR { return [expr {$h * ($w + 3)}] }
+        GRAD { return [expr {($h + 1) * ($w + 1)}] }
+    }
+    return -2
+}
+set counted {}
+foreach {- label lmin lmax lavg} [regexp -all -inline \
+        {(\w+):\s*for\s*\([^\n]*\{\s*(?:#pragma HLS PIPELINE[^\n]*\s*)?#pragma HLS LOOP_TRIPCOUNT min = (\d+) max = (\d+) avg = (\d+)} $src] {
+    lappend counted $label
+    if {$label in {WRITE_BEATS DRAIN_BEATS}} {
+        # one writer function for the 8-bit and the 16-bit planes
+        set want [list [expr {(16 + 7) / 8}] [expr {(2 * 2048 + 7) / 8}] [expr {(2 * 640 + 7) / 8}]]
+    } else {
+        set want [list [trips $label 16 16] [trips $label 2048 2048] [trips $label 640 480]]
+    }
+    check {[list $lmin $lmax $lavg] eq $want} "LOOP_TRIPCOUNT of $label: min/max/avg $lmin/$lmax/$lavg, loop runs $want"
+}
+check {[llength $counted] == 13} "13 loops have a LOOP_TRIPCOUNT: $counted"
 
 foreach {board part name mhz} {snickerdoodle xc7z010clg400-1 zynqtag-snickerdoodle 100
                                black xc7z020clg400-3 zynqtag-snickerdoodle-black 150} {

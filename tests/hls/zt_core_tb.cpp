@@ -50,20 +50,26 @@
 
 #include <zynqtag/pixel.h>
 #include <zynqtag/regs.h>
-#include <zynqtag/cpu_planes.hpp>
-
-#include "zt_core.hpp"
 
 // The CMake build links the project's renderer (tools/render, which needs
 // OpenCV); Vitis HLS's own csim (run_hls.tcl) builds without it.
 #ifndef ZT_TB_RENDER
 #define ZT_TB_RENDER 0
 #endif
-#if ZT_TB_RENDER
-#include "render.hpp"
+// C++14 like the core: the C++17 reference and renderer are behind the bridge.
+#include "tb_bridge.hpp"
+#include "zt_core.hpp"
+
+#if __cplusplus > 201402L && !defined(ZT_TB_ALLOW_CXX17)
+#error "the testbench is C++14, as Vitis HLS's csim compiles it: build it with -std=c++14"
 #endif
 
 namespace {
+
+template <class T>
+T clamp_to(T v, T lo, T hi) {
+    return v < lo ? lo : hi < v ? hi : v;
+}
 
 // The threaded DATAFLOW mode exists only with the project's stand-ins.
 #if ZT_HLS_STANDINS
@@ -238,7 +244,7 @@ Frame scene_frame(const TagBitmaps& tags, int w, int h, uint64_t seed, int* ids)
         for (int x = 0; x < w; ++x) {
             const double shade =
                 95.0 + 70.0 * y / h + 20.0 * std::sin(x * 0.05) * std::cos(y * 0.031);
-            f.at(x, y) = static_cast<uint8_t>(std::clamp(shade, 0.0, 255.0));
+            f.at(x, y) = static_cast<uint8_t>(clamp_to(shade, 0.0, 255.0));
         }
     }
     struct Placement {
@@ -281,7 +287,7 @@ Frame scene_frame(const TagBitmaps& tags, int w, int h, uint64_t seed, int* ids)
         }
     }
     for (auto& px : f.px)
-        px = static_cast<uint8_t>(std::clamp(int{px} + static_cast<int>(rng.below(9)) - 4, 0, 255));
+        px = static_cast<uint8_t>(clamp_to(int{px} + static_cast<int>(rng.below(9)) - 4, 0, 255));
     return f;
 }
 
@@ -313,50 +319,9 @@ void check_scene_detects(const TagBitmaps& tags, Frame& f, const std::vector<int
 }
 
 #if ZT_TB_RENDER
-// A perspective scene from the project's renderer (tools/render, zt_render):
-// three tag36h11 tags at oblique poses under a pinhole camera, with an
-// illumination gradient and sensor noise.
 Frame rendered_frame(int w, int h, std::vector<int>* ids) {
-    zt::render::Scene s;
-    s.camera = zt::CameraModel::from_vertical_fov(w, h, 55.0);
-    const struct {
-        int id;
-        double x, y, z, rx, ry, rz, size;
-    } place[] = {{5, -0.13, 0.02, 0.62, 0.35, -0.45, 0.1, 0.12},
-                 {11, 0.11, 0.05, 0.5, -0.25, 0.5, 0.3, 0.1},
-                 {23, 0.0, -0.11, 0.75, 0.6, 0.0, -0.2, 0.09}};
-    for (const auto& p : place) {
-        zt::render::TagSpec t;
-        t.family = "tag36h11";
-        t.id = p.id;
-        t.size = p.size;
-        t.margin = 1.0;
-        t.pose.R = zt::render::rotation_from_rvec(p.rx, p.ry, p.rz);
-        t.pose.t = {p.x, p.y, p.z};
-        s.tags.push_back(t);
-        ids->push_back(p.id);
-    }
-    s.background = 110;
-    s.black = 30;
-    s.white = 220;
-    s.illum_gx = 0.3;
-    s.illum_gy = -0.2;
-    s.noise_sigma = 2.0;
-    s.supersample = 4;
-    s.seed = 3;
-    const zt::render::Rendered r = zt::render::render(s);
-    if (r.image.width() != w || r.image.height() != h)
-        throw std::runtime_error("zt_render gave a " + std::to_string(r.image.width()) + "x" +
-                                 std::to_string(r.image.height()) + " image, not " +
-                                 std::to_string(w) + "x" + std::to_string(h));
-    for (const auto& t : r.truth) {
-        if (!t.in_image || !t.facing)
-            throw std::runtime_error("zt_render: tag " + std::to_string(t.id) +
-                                     " is not wholly in the image facing the camera");
-    }
     Frame f = make_frame(w, h);
-    for (int y = 0; y < h; ++y)
-        std::memcpy(&f.at(0, y), r.image.view().row(y), static_cast<std::size_t>(w));
+    f.px = zt_tb_render(w, h, ids);
     return f;
 }
 #endif
@@ -368,19 +333,23 @@ constexpr std::size_t kGuardBeats = 4;
 
 // In C/RTL co-simulation (--quick) Vitis copies `depth` beats of every m_axi
 // argument into the RTL memory model and back, whatever the frame's size: each
-// buffer then holds at least ZT_HLS_COSIM_DEPTH_BEATS beats after the core's
+// buffer then holds at least ZT_HLS_COSIM_DEPTH_BEATS beats from the core's
 // pointer (the part past the plane is checked like a guard).
 std::size_t g_min_beats = 0;
 
+// One master's memory: the core gets its start as bus address 0 (the m_axi
+// ports have offset=off) and the plane's bus address, kGuardBeats beats in
+// (plus `misalign` bytes, for the cases the core must refuse).
 class BeatBuffer {
   public:
     BeatBuffer(std::size_t bytes, uint8_t canary)
-        : beats_(std::max((bytes + 7) / 8, g_min_beats) + 2 * kGuardBeats),
+        : beats_(std::max((bytes + 7) / 8 + 2 * kGuardBeats, g_min_beats)),
           bytes_(bytes),
           canary_(canary) {
         std::memset(raw(), canary, beats_.size() * 8);
     }
-    zt_beat_t* core() { return beats_.data() + kGuardBeats; }  // what the core gets
+    zt_beat_t* bus() { return beats_.data(); }         // what the core gets: address 0
+    uint32_t addr() const { return kGuardBeats * 8; }  // the plane's bus address
     unsigned char* data() { return raw() + kGuardBeats * 8; }
     std::size_t bytes() const { return bytes_; }
     std::size_t total_bytes() const { return beats_.size() * 8; }
@@ -404,9 +373,11 @@ struct Case {
     uint32_t planes = ZT_REG_PLANES_ALL;
     zt_blur_coefs k{};
     bool expect_refused = false;  // the core must not touch memory
-    bool null_disabled = false;   // pass nullptr for disabled planes
-    int width = 0, height = 0;    // for refused cases (no frame needed)
-    bool quick = true;            // small enough for co-simulation
+    bool null_disabled = false;   // pass nullptr and address 0 for disabled planes
+    // Bytes added to each plane's bus address (src, blur, mag, theta).
+    uint32_t misalign[4] = {0, 0, 0, 0};
+    int width = 0, height = 0;  // for refused cases (no frame needed)
+    bool quick = true;          // small enough for co-simulation
 };
 
 uint32_t line_bytes(int w, int bpp) {
@@ -506,7 +477,7 @@ bool run_case(const Case& c) {
         f = c.frame();
     const int w = c.frame ? f.width : c.width, h = c.frame ? f.height : c.height;
     if (!c.frame)
-        f = random_frame(std::clamp(w, 1, 4096), std::clamp(h, 1, 4096), 99);
+        f = random_frame(clamp_to(w, 1, 4096), clamp_to(h, 1, 4096), 99);
     const uint32_t src_stride = c.src_stride ? c.src_stride : line_bytes(w, 1);
     const uint32_t blur_stride = c.blur_stride ? c.blur_stride : line_bytes(w, 1);
     const uint32_t mag_stride = c.mag_stride ? c.mag_stride : line_bytes(w, 2);
@@ -529,9 +500,9 @@ bool run_case(const Case& c) {
     BeatBuffer blur(static_cast<std::size_t>(blur_stride) * hh, 0xc3);
     BeatBuffer mag(static_cast<std::size_t>(mag_stride) * hh, 0x5a);
     BeatBuffer theta(static_cast<std::size_t>(theta_stride) * hh, 0x96);
-    if (c.quick &&
-        (src.beats() > ZT_HLS_COSIM_DEPTH_BEATS || blur.beats() > ZT_HLS_COSIM_DEPTH_BEATS ||
-         mag.beats() > ZT_HLS_COSIM_DEPTH_BEATS || theta.beats() > ZT_HLS_COSIM_DEPTH_BEATS)) {
+    const std::size_t depth = ZT_HLS_COSIM_DEPTH_BEATS - 2 * kGuardBeats;
+    if (c.quick && (src.beats() > depth || blur.beats() > depth || mag.beats() > depth ||
+                    theta.beats() > depth)) {
         std::printf("FAIL %s: marked quick but a buffer exceeds the co-simulation depth\n",
                     c.name.c_str());
         return false;
@@ -540,13 +511,23 @@ bool run_case(const Case& c) {
     const bool blur_on = c.planes & ZT_REG_PLANES_BLUR, mag_on = c.planes & ZT_REG_PLANES_MAG,
                theta_on = c.planes & ZT_REG_PLANES_THETA;
     uint32_t ident = 0, version = 0;
+    const bool blur_null = c.null_disabled && !blur_on, mag_null = c.null_disabled && !mag_on,
+               theta_null = c.null_disabled && !theta_on;
     zt_core(static_cast<uint32_t>(w), static_cast<uint32_t>(h), src_stride, blur_stride, mag_stride,
-            theta_stride, coef01(c.k), coef23(c.k), c.planes, src.core(),
-            c.null_disabled && !blur_on ? nullptr : blur.core(),
-            c.null_disabled && !mag_on ? nullptr : mag.core(),
-            c.null_disabled && !theta_on ? nullptr : theta.core(), &ident, &version);
+            theta_stride, coef01(c.k), coef23(c.k), c.planes, src.addr() + c.misalign[0],
+            blur_null ? 0 : blur.addr() + c.misalign[1], mag_null ? 0 : mag.addr() + c.misalign[2],
+            theta_null ? 0 : theta.addr() + c.misalign[3], src.bus(),
+            blur_null ? nullptr : blur.bus(), mag_null ? nullptr : mag.bus(),
+            theta_null ? nullptr : theta.bus(), &ident, &version);
 
     Failures fail;
+#if ZT_HLS_STANDINS
+    if (zt_sim::empty_reads() != 0)
+        fail.add(std::to_string(zt_sim::empty_reads()) +
+                 " read(s) of an empty stream (a producer wrote fewer elements than its "
+                 "consumer reads)");
+    zt_sim::reset_empty_reads();
+#endif
     // Every run, refused or not, presents the identification registers.
     if (ident != ZT_IDENT_VALUE)
         fail.add("IDENT reads " + hex32(ident) + ", not " + hex32(ZT_IDENT_VALUE));
@@ -559,18 +540,16 @@ bool run_case(const Case& c) {
         check_plane("mag", mag, false, w, h, mag_stride, 2, nullptr, 0, fail);
         check_plane("theta", theta, false, w, h, theta_stride, 2, nullptr, 0, fail);
     } else {
-        zt::PlaneSet ref;
-        ref.resize(w, h);
-        const zt::GrayView in{src.data(), w, h, static_cast<std::ptrdiff_t>(src_stride)};
-        zt::planes_reference(in, c.k, ref.out());
-        check_plane("blur", blur, blur_on, w, h, blur_stride, 1, ref.blur.data(),
-                    static_cast<std::size_t>(ref.blur.stride()), fail);
+        std::vector<uint8_t> ref_blur;
+        std::vector<uint16_t> ref_mag, ref_theta;
+        zt_tb_reference(src.data(), w, h, static_cast<std::ptrdiff_t>(src_stride), c.k, &ref_blur,
+                        &ref_mag, &ref_theta);
+        const std::size_t row = static_cast<std::size_t>(w);
+        check_plane("blur", blur, blur_on, w, h, blur_stride, 1, ref_blur.data(), row, fail);
         check_plane("mag", mag, mag_on, w, h, mag_stride, 2,
-                    reinterpret_cast<const unsigned char*>(ref.mag.data()),
-                    static_cast<std::size_t>(ref.mag.stride()), fail);
+                    reinterpret_cast<const unsigned char*>(ref_mag.data()), 2 * row, fail);
         check_plane("theta", theta, theta_on, w, h, theta_stride, 2,
-                    reinterpret_cast<const unsigned char*>(ref.theta.data()),
-                    static_cast<std::size_t>(ref.theta.stride()), fail);
+                    reinterpret_cast<const unsigned char*>(ref_theta.data()), 2 * row, fail);
     }
     if (fail.count == 0) {
         const char* what = c.expect_refused                      ? "refused, memory untouched"
@@ -784,6 +763,39 @@ std::vector<Case> all_cases(const TagBitmaps& tags) {
         centre62.c[0] = ZT_COEF_CENTRE_MIN - 2;
         centre62.c[1] = (ZT_COEF_ONE - centre62.c[0]) / 2;
         refuse("coef centre below minimum", 32, 16, 0, 0, 0, 0, all, centre62);
+    }
+    // Plane addresses that are not whole beats: refused, whichever plane; the
+    // address of a disabled plane is ignored.
+    {
+        const char* names[4] = {"src", "blur", "mag", "theta"};
+        const uint32_t offsets[4] = {4, 1, 2, 6};
+        for (int p = 0; p < 4; ++p) {
+            Case c;
+            c.name = std::string("refuse ") + names[p] + " address +" + std::to_string(offsets[p]) +
+                     " (not 8-aligned)";
+            c.width = 40;
+            c.height = 16;
+            c.k = k08;
+            c.misalign[p] = offsets[p];
+            c.expect_refused = true;
+            add(c);
+        }
+        Case c;
+        c.name = "refuse every address 4-aligned only";
+        c.width = 40;
+        c.height = 16;
+        c.k = k08;
+        for (auto& m : c.misalign)
+            m = 4;
+        c.expect_refused = true;
+        add(c);
+        Case d;
+        d.name = "unaligned address of a disabled plane";
+        d.frame = []() { return random_frame(40, 16, 78); };
+        d.k = k08;
+        d.planes = ZT_REG_PLANES_BLUR | ZT_REG_PLANES_MAG;
+        d.misalign[3] = 3;
+        add(d);
     }
     // A stride the mag plane does not need while it is disabled: accepted.
     {
