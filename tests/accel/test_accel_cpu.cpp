@@ -88,7 +88,8 @@ std::string message_of(const std::function<void()>& f) {
 }
 
 TEST(AccelCpu, SyncMatchesReferenceAcrossSizesStridesSigmas) {
-    const int sizes[][2] = {{640, 480}, {16, 16}, {97, 33}, {2048, 20}, {333, 211}};
+    // 3256 wide: beyond the FPGA core's line buffers, the CPU takes it
+    const int sizes[][2] = {{640, 480}, {16, 16}, {97, 33}, {2048, 20}, {333, 211}, {3256, 20}};
     const int sigmas[] = {0, 80, 200};
     unsigned seed = 1;
     for (const auto& s : sizes) {
@@ -235,6 +236,24 @@ TEST(AccelCpu, BadArgumentsGiveClearErrors) {
     out.resize(64, 32);  // wrong height
     EXPECT_THROW(acc->process(f.view(), out.out()), zt::InvalidArgument);
     EXPECT_EQ(acc->free_slots(), 2);  // no failed call took a slot
+}
+
+// Frames larger than the FPGA core's line buffers: auto takes the CPU and says
+// why, v4l2 refuses naming the limit.
+TEST(AccelCpu, FramesBeyondTheCoreGoToTheCpu) {
+    AccelConfig c = cpu_config(3256, 40);
+    c.backend = BackendKind::Auto;
+    auto acc = Accelerator::open(c);
+    EXPECT_EQ(acc->kind(), BackendKind::Cpu);
+    EXPECT_NE(acc->description().find("3256x40 is larger than the FPGA core's 2048x2048"),
+              std::string::npos)
+        << acc->description();
+    c.backend = BackendKind::V4l2;
+    const std::string m = message_of<zt::InvalidArgument>([&] { Accelerator::open(c); });
+    EXPECT_NE(m.find("larger than the FPGA core's 2048x2048"), std::string::npos) << m;
+    c = cpu_config(70000, 16);
+    EXPECT_NE(message_of<zt::InvalidArgument>([&] { Accelerator::open(c); }).find("70000x16"),
+              std::string::npos);
 }
 
 TEST(AccelCpu, ClosedFdAndNonDmabufFd) {

@@ -9,7 +9,8 @@ target_include_directories(zt_detect_scene SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS} 
 
 add_executable(zt-test-detect test_detect.cpp)
 target_link_libraries(zt-test-detect PRIVATE zynqtag zt_detect_scene zt_warnings GTest::gtest_main)
-target_compile_definitions(zt-test-detect PRIVATE ZT_DETECT_CLI="$<TARGET_FILE:zynqtag-detect>")
+target_compile_definitions(zt-test-detect PRIVATE ZT_DETECT_CLI="$<TARGET_FILE:zynqtag-detect>"
+  ZT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 add_dependencies(zt-test-detect zynqtag-detect)
 include(GoogleTest)
 gtest_discover_tests(zt-test-detect DISCOVERY_TIMEOUT 60 PROPERTIES LABELS detect)

@@ -133,7 +133,7 @@ TEST(DetectAlloc, NoAllocationAfterFirstFrameOfASize) {
 TEST(DetectAlloc, SizeChangesKeepWorking) {
     zt::Detector det({"tag36h11"});
     const int sizes[][2] = {{640, 480}, {320, 240}, {800, 600}, {17, 2048},
-                            {640, 480}, {1024, 64}, {320, 240}};
+                            {3000, 40}, {640, 480}, {1024, 64}, {320, 240}};
     for (const auto& s : sizes) {
         const int nt = s[0] >= 200 && s[1] >= 200 ? 4 : 0;
         const cv::Mat img = scene(s[0], s[1], static_cast<unsigned>(s[0] + s[1]), nt);

@@ -404,6 +404,26 @@ TEST(Detect, BadInputIsAClearError) {
     EXPECT_TRUE(det.debug_image("edges").empty());  // not in debug mode
 }
 
+// A frame larger than the FPGA core takes (3256x1228, 280 tags): the CPU path
+// detects every tag, only the board's ids, and reports memory that follows
+// the frame, not a worst-case reservation.
+TEST(Detect, StressBoardBeyondTheCoreSize) {
+    const std::string path = std::string(ZT_SHARED_DIR) + "/real/apriltag_36h11_stress_test.png";
+    const cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(img.empty()) << path;
+    ASSERT_GT(img.cols, ZT_MAX_WIDTH);
+    zt::Detector det({"tag36h11"});
+    const auto& d = det.detect(
+        zt::GrayView{img.data, img.cols, img.rows, static_cast<std::ptrdiff_t>(img.step)});
+    int valid = 0;
+    for (const zt::Detection& t : d)
+        valid += t.id % 24 <= 6 && t.id <= 102;  // 0-6, 24-30, 48-54, 72-78, 96-102
+    EXPECT_EQ(d.size(), 280u);
+    EXPECT_EQ(valid, 280);
+    const double per_pixel = static_cast<double>(det.stats().memory_bytes) / (img.cols * img.rows);
+    EXPECT_LT(per_pixel, 64.0) << det.stats().memory_bytes << " bytes";
+}
+
 TEST(Detect, DebugImagesShowEachStage) {
     zt::DetectorParams p;
     p.debug = true;

@@ -60,8 +60,9 @@ struct Out {
 
 TEST(CpuBackends, OptimizedEqualsReferenceOnRandomFrames) {
     std::mt19937 rng(2026);
-    const int sizes[][2] = {{16, 16},   {17, 16},  {16, 19},   {31, 33},  {64, 48},  {99, 101},
-                            {640, 480}, {641, 23}, {127, 255}, {333, 17}, {2048, 16}};
+    const int sizes[][2] = {{16, 16},   {17, 16},   {16, 19},  {31, 33},   {64, 48},
+                            {99, 101},  {640, 480}, {641, 23}, {127, 255}, {333, 17},
+                            {2048, 16}, {3256, 21}, {4103, 17}};  // the CPU path has no 2048 limit
     zt::CpuPlanes fast;  // one object across sizes: its scratch must follow size changes
     int checked = 0;
     for (const auto& sz : sizes) {
@@ -81,7 +82,7 @@ TEST(CpuBackends, OptimizedEqualsReferenceOnRandomFrames) {
             }
         }
     }
-    EXPECT_EQ(checked, 11 * 3 * 4);
+    EXPECT_EQ(checked, 13 * 3 * 4);
 }
 
 TEST(CpuBackends, LargestFrame) {
@@ -153,10 +154,12 @@ TEST(CpuBackends, BadArgumentsAreRejected) {
     zt::PlanesOut ok;
     ok.mag = {p16.data(), 64, 64, 128};
     EXPECT_NO_THROW(run({px.data(), 64, 64, 64}, ok));
-    EXPECT_THROW(run({px.data(), 15, 64, 64}, {}), zt::InvalidArgument);    // too narrow
-    EXPECT_THROW(run({px.data(), 64, 2049, 64}, {}), zt::InvalidArgument);  // too tall
-    EXPECT_THROW(run({px.data(), 64, 64, 63}, {}), zt::InvalidArgument);    // stride < width
-    EXPECT_THROW(run({nullptr, 64, 64, 64}, {}), zt::InvalidArgument);      // no data
+    EXPECT_THROW(run({px.data(), 15, 64, 64}, {}), zt::InvalidArgument);     // too narrow
+    EXPECT_THROW(run({px.data(), 64, 65536, 64}, {}), zt::InvalidArgument);  // too tall
+    EXPECT_THROW(run({px.data(), 20000, 20000, 20000}, {}),
+                 zt::InvalidArgument);                                    // more than kCpuMaxPixels
+    EXPECT_THROW(run({px.data(), 64, 64, 63}, {}), zt::InvalidArgument);  // stride < width
+    EXPECT_THROW(run({nullptr, 64, 64, 64}, {}), zt::InvalidArgument);    // no data
     zt::PlanesOut small_stride;
     small_stride.mag = {p16.data(), 64, 64, 64};  // needs 128 bytes per line
     EXPECT_THROW(run({px.data(), 64, 64, 64}, small_stride), zt::InvalidArgument);

@@ -113,10 +113,11 @@ class PlaneSource {
             acc_ = zt::Accelerator::open(c);
             description_ = acc_->description();
             if (acc_->kind() == zt::BackendKind::Cpu) {
-                // auto found no device: the detector's own (threaded) CPU
-                // planes are the same bits, without a copy
+                // auto found no device, or the frame is larger than the FPGA
+                // core takes: the detector's own (threaded) CPU planes are the
+                // same bits, without a copy. Only the first is for good.
                 acc_.reset();
-                cpu_fallback_ = true;
+                cpu_fallback_ = g.width <= ZT_MAX_WIDTH && g.height <= ZT_MAX_HEIGHT;
                 return det.detect(g);
             }
         }
@@ -143,8 +144,10 @@ void print_json(const std::string& image, int frame, const cv::Mat& g, const std
     std::printf("{\"image\": \"%s\", ", json_escape(image).c_str());
     if (frame >= 0)
         std::printf("\"frame\": %d, ", frame);
-    std::printf("\"width\": %d, \"height\": %d, \"backend\": \"%s\", \"timing_ms\": {", g.cols,
-                g.rows, json_escape(backend).c_str());
+    std::printf(
+        "\"width\": %d, \"height\": %d, \"backend\": \"%s\", \"memory_mb\": %.1f, "
+        "\"timing_ms\": {",
+        g.cols, g.rows, json_escape(backend).c_str(), s.memory_bytes / 1048576.0);
     for (int k = 0; k < zt::DetectorStats::kStages; k++)
         std::printf("\"%s\": %.3f, ", zt::DetectorStats::kStageNames[k], s.stage_ms[k]);
     std::printf("\"total\": %.3f}, \"detections\": [", s.total_ms);

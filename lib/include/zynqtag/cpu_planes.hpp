@@ -18,8 +18,21 @@ zt_blur_coefs blur_coefs_for_sigma(double sigma);
 // (zt_blur_coefs_valid), as the FPGA core refuses other sets.
 void check_blur_coefs(const zt_blur_coefs& k);
 
+// Frame sizes of the CPU path (these planes and zt::Detector): from
+// ZT_MIN_WIDTH x ZT_MIN_HEIGHT (16 x 16, the blur window's frame) up to
+// kCpuMaxSide on a side and kCpuMaxPixels in all. The FPGA core's own limit
+// (ZT_MAX_WIDTH x ZT_MAX_HEIGHT, 2048 x 2048, its line buffers) does not
+// apply here; the accelerator's auto backend uses the CPU for larger frames.
+// kCpuMaxSide: the detector packs pixel coordinates in 16 bits; kCpuMaxPixels
+// (268 Mpixels, 16384 x 16384): its 32-bit edge numbers, with room to spare.
+constexpr int kCpuMaxSide = 65535;
+constexpr long long kCpuMaxPixels = 1LL << 28;
+
+// Throws InvalidArgument unless the size is within the CPU path's limits.
+void check_cpu_frame_size(int width, int height);
+
 // Throws InvalidArgument unless the frame and every non-empty output plane
-// have the same size within ZT_MIN..ZT_MAX and strides that hold a line.
+// have the same size within the CPU path's limits and strides that hold a line.
 void check_planes_args(const GrayView& in, const PlanesOut& out);
 
 // The plain reference: reads like docs/pixel-pipeline.md, one pixel at a time.

@@ -14,8 +14,11 @@
 //             model, matched with up to max_hamming corrected bits, 4 rotations
 //   reconcile overlapping detections of one id: lower Hamming, then margin
 //
-// One Detector per thread; many Detectors may run in parallel. After the first
-// frame of a given size, detect() makes no heap allocation.
+// One Detector per thread; many Detectors may run in parallel. Any frame size
+// from 16 x 16 up to zt::kCpuMaxSide (cpu_planes.hpp). Memory follows the
+// frame: after the first frame of a given size, detect() makes no heap
+// allocation unless a frame needs more than twice what the busiest one before
+// it needed (DetectorStats::memory_bytes reports what is held).
 #pragma once
 
 #include <memory>
@@ -136,8 +139,12 @@ struct DetectorStats {
     int segments = 0;
     int quads = 0;
     int decoded = 0;
-    int children_dropped = 0;  // chain links beyond the size-derived cap
+    int children_dropped = 0;  // chain links beyond the cap (16 per segment)
     int quads_dropped = 0;     // quads beyond the size-derived cap
+    // Heap memory the detector holds after the frame: its planes (when it
+    // made them) and every stage's buffers. Per-pixel buffers follow the
+    // frame size, the others the busiest frame so far (docs/detector.md).
+    size_t memory_bytes = 0;
 };
 
 class Detector {

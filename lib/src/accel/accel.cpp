@@ -246,11 +246,21 @@ Accelerator::~Accelerator() = default;
 
 std::unique_ptr<Accelerator> Accelerator::open(const AccelConfig& config) {
     AccelConfig cfg = config;
-    if (cfg.width < ZT_MIN_WIDTH || cfg.width > ZT_MAX_WIDTH || cfg.height < ZT_MIN_HEIGHT ||
-        cfg.height > ZT_MAX_HEIGHT)
-        throw InvalidArgument("accelerator: frame size " + std::to_string(cfg.width) + "x" +
-                              std::to_string(cfg.height) + " is outside " +
-                              std::to_string(ZT_MIN_WIDTH) + ".." + std::to_string(ZT_MAX_WIDTH));
+    // The CPU takes any size within its limits; the FPGA core only frames
+    // that fit its line buffers. Beyond them, auto uses the CPU for the frame
+    // size (docs/accel.md); v4l2 refuses.
+    try {
+        check_cpu_frame_size(cfg.width, cfg.height);
+    } catch (const InvalidArgument& e) {
+        throw InvalidArgument(std::string("accelerator: ") + e.what());
+    }
+    const bool fits_core = cfg.width <= ZT_MAX_WIDTH && cfg.height <= ZT_MAX_HEIGHT;
+    const std::string core_limit = "frame size " + std::to_string(cfg.width) + "x" +
+                                   std::to_string(cfg.height) + " is larger than the FPGA core's " +
+                                   std::to_string(ZT_MAX_WIDTH) + "x" +
+                                   std::to_string(ZT_MAX_HEIGHT);
+    if (cfg.backend == BackendKind::V4l2 && !fits_core)
+        throw InvalidArgument("accelerator: " + core_limit + " (the cpu backend takes it)");
     if (cfg.in_flight < 1 || cfg.in_flight > detail::Backend::kMaxSlots)
         throw InvalidArgument("accelerator: in_flight " + std::to_string(cfg.in_flight) +
                               " is outside 1.." + std::to_string(detail::Backend::kMaxSlots));
@@ -285,9 +295,14 @@ std::unique_ptr<Accelerator> Accelerator::open(const AccelConfig& config) {
             break;
         }
         case BackendKind::Auto: {
-            std::string path = cfg.device, reason;
-            if (path.empty())
-                path = detail::find_zynqtag_device(reason);
+            std::string path, reason;
+            if (!fits_core) {
+                reason = core_limit;
+            } else {
+                path = cfg.device;
+                if (path.empty())
+                    path = detail::find_zynqtag_device(reason);
+            }
             if (!path.empty()) {
                 try {
                     b = detail::make_v4l2_backend(cfg, path);

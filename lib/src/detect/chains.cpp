@@ -21,7 +21,7 @@ ChainStage::ChainStage(const DetectorParams& p, const bool need_pol[2])
     need_pol_[1] = need_pol[1];
 }
 
-void ChainStage::resize(int W, int H, size_t max_segments) {
+void ChainStage::resize(int W, int H) {
     gw_ = (W + kGridCell - 1) / kGridCell;
     gh_ = (H + kGridCell - 1) / kGridCell;
     const size_t cells = static_cast<size_t>(gw_) * gh_;
@@ -29,10 +29,6 @@ void ChainStage::resize(int W, int H, size_t max_segments) {
         gcount_.resize(cells);
     if (gstart_.size() < cells + 1)
         gstart_.resize(cells + 1);
-    gids_.resize(max_segments);
-    links_.resize(max_segments);
-    max_child_ = 8 * max_segments;
-    child_.resize(max_child_);
 }
 
 ChainSet ChainStage::run(const FrameInput& f, const SegmentSet& ss) {
@@ -40,6 +36,11 @@ ChainSet ChainStage::run(const FrameInput& f, const SegmentSet& ss) {
     const int gw = gw_, gh = gh_;
     const int ns = ss.count;
     const Segment* segs = ss.seg;
+    gids_.fit(static_cast<size_t>(ns));
+    links_.fit(static_cast<size_t>(ns));
+    // links beyond 16 per segment on average are dropped (never seen)
+    const size_t max_child = 16 * static_cast<size_t>(ns) + 1024;
+    child_.fit(max_child);
     std::fill(gcount_.begin(), gcount_.begin() + static_cast<size_t>(gw) * gh, 0u);
     auto cell_of = [&](const Vec2& q, int& cx, int& cy) {
         cx = std::clamp(static_cast<int>(std::floor(q.x / kGridCell)), 0, gw - 1);
@@ -99,7 +100,7 @@ ChainSet ChainStage::run(const FrameInput& f, const SegmentSet& ss) {
                             continue;
                         if (std::max(dist(q, par.p1), dist(q, ch.p0)) > par.length)
                             continue;
-                        if (nch >= max_child_) {
+                        if (nch >= max_child) {
                             dropped++;
                             continue;
                         }

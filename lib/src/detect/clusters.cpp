@@ -33,12 +33,6 @@ ClusterStage::ClusterStage(const DetectorParams& p)
 
 void ClusterStage::resize(size_t pixels) {
     nodes_.resize(pixels);
-    const size_t maxcl = pixels / min_pixels_ + 1;
-    count_.resize(maxcl);
-    start_.resize(maxcl + 1);
-    tmp_xy_.resize(pixels);
-    tmp_lab_.resize(pixels);
-    points_.resize(pixels);
 }
 
 // Compared by multiplication instead of division, so exact in integers.
@@ -92,6 +86,12 @@ ClusterSet ClusterStage::gather(const FrameInput& f, const EdgeList& el) {
     UfNode* nd = el.nodes;
     const int W = f.W, H = f.H;
     const uint32_t minpix = static_cast<uint32_t>(min_pixels_);
+    const size_t maxcl = el.strong / minpix + 1;
+    count_.fit(maxcl);
+    start_.fit(maxcl + 1);
+    tmp_xy_.fit(el.strong);
+    tmp_lab_.fit(el.strong);
+    points_.fit(el.strong);
     uint32_t k = 0;
     uint32_t ncl = 0;
     for (int y = 0; y < H; y++) {

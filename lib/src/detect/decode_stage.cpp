@@ -24,12 +24,6 @@ DecodeStage::DecodeStage(const DetectorParams& p, const std::vector<TagFamily>& 
         s.resize(maxw);
 }
 
-void DecodeStage::resize(size_t max_quads) {
-    const size_t n = max_quads * fams_->size();
-    if (results_.size() < n)
-        results_.resize(n);
-}
-
 void DecodeStage::decode_quad(const FrameInput& f, Quad& q, QuadResult* res, int worker) {
     const int nf = static_cast<int>(fams_->size());
     for (int k = 0; k < nf; k++)
@@ -50,6 +44,9 @@ void DecodeStage::decode_quad(const FrameInput& f, Quad& q, QuadResult* res, int
 
 DecodeSet DecodeStage::run(const FrameInput& f, const QuadSet& qs, WorkerPool& pool) {
     const int nf = static_cast<int>(fams_->size());
+    const size_t n = static_cast<size_t>(qs.count) * nf;
+    if (results_.size() < n)
+        results_.resize(2 * n);
     auto one = [&](int i, int worker) {
         decode_quad(f, qs.quad[i], &results_[static_cast<size_t>(i) * nf], worker);
     };

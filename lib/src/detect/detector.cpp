@@ -104,14 +104,10 @@ struct Detector::Impl {
         W = w;
         H = h;
         const size_t n = static_cast<size_t>(w) * h;
-        const size_t maxcl = n / p.min_cluster_pixels + 1;
         edges.resize(n);
         clusters.resize(n);
-        segments.resize(maxcl);
-        chains.resize(w, h, maxcl);
+        chains.resize(w, h);
         quads.resize(n);
-        decode.resize(quads.max_quads());
-        reconcile.resize(quads.max_quads() * fams.size());
         if (p.debug) {
             dbg_edges.resize(w, h);
             dbg_clusters.resize(w, h);
@@ -158,9 +154,11 @@ struct Detector::Impl {
         const int w = pl.mag.width, h = pl.mag.height;
         if (pl.mag.empty() || pl.theta.empty())
             throw InvalidArgument("Detector: magnitude and theta planes are required");
-        if (w < ZT_MIN_WIDTH || h < ZT_MIN_HEIGHT || w > ZT_MAX_WIDTH || h > ZT_MAX_HEIGHT)
-            throw InvalidArgument("Detector: frame " + std::to_string(w) + "x" + std::to_string(h) +
-                                  " outside 16..2048");
+        try {
+            check_cpu_frame_size(w, h);
+        } catch (const InvalidArgument& e) {
+            throw InvalidArgument(std::string("Detector: ") + e.what());
+        }
         if (pl.theta.width != w || pl.theta.height != h)
             throw InvalidArgument("Detector: theta plane size differs from magnitude plane");
         if (pl.mag.stride < static_cast<std::ptrdiff_t>(2 * w) ||
@@ -228,6 +226,11 @@ struct Detector::Impl {
         stats.decoded = static_cast<int>(dets.size());
         stats.children_dropped = ch.dropped;
         stats.quads_dropped = qs.dropped;
+        stats.memory_bytes = planes.blur.bytes() + planes.mag.bytes() + planes.theta.bytes() +
+                             edges.bytes() + clusters.bytes() + segments.bytes() + chains.bytes() +
+                             quads.bytes() + decode.bytes() + reconcile.bytes() +
+                             dbg_edges.bytes() + dbg_clusters.bytes() + dbg_segments.bytes() +
+                             dbg_quads.bytes();
         stats.total_ms = ms_since(t_all) + stats.stage_ms[kPlanes];
         return dets;
     }

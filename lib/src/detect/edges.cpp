@@ -27,11 +27,11 @@ EdgeStage::EdgeStage(const DetectorParams& p, int bands)
       max_edge_cost_(p.max_edge_cost),
       scale_(p.edge_weight_scale),
       bands_(bands),
-      hist_(static_cast<size_t>(bands) * (p.edge_weight_scale + 1)) {}
+      hist_(static_cast<size_t>(bands) * (p.edge_weight_scale + 1)),
+      strong_(static_cast<size_t>(bands)) {}
 
 void EdgeStage::resize(size_t pixels) {
     code_.resize(pixels);
-    edges_.resize(4 * pixels);
 }
 
 // Rows of band b: [band_y0(b), band_y0(b + 1)).
@@ -51,6 +51,7 @@ void EdgeStage::edges_band(const FrameInput& f, UfNode* nodes, int b) {
     const int maxc = max_edge_cost_;
     const int dx[4] = {1, 0, 1, -1};
     const int dy[4] = {0, 1, 1, 1};
+    uint32_t strong = 0;
     for (int y = band_y0(H, b); y < band_y0(H, b + 1); y++) {
         const uint16_t* m = in.mag.row(y);
         const uint16_t* t = in.theta.row(y);
@@ -63,6 +64,7 @@ void EdgeStage::edges_band(const FrameInput& f, UfNode* nodes, int b) {
             }
             const uint32_t idx = static_cast<uint32_t>(y) * W + x;
             nd[x] = UfNode{idx, 1, t[x], t[x], m[x], m[x], kNone};
+            strong++;
             uint32_t packed = kNone;
             for (int k = 0; k < 4; k++) {
                 const int nx = x + dx[k], ny = y + dy[k];
@@ -83,6 +85,7 @@ void EdgeStage::edges_band(const FrameInput& f, UfNode* nodes, int b) {
             c[x] = packed;
         }
     }
+    strong_[b] = strong;
 }
 
 // Pass 2 over one band: the band's edges into their buckets at the offsets
@@ -137,6 +140,7 @@ EdgeList EdgeStage::run(const FrameInput& f, UfNode* forest, WorkerPool& pool, d
             total += n;
         }
     }
+    edges_.fit(total);
     ctx.scatter = true;
     pool.run(bands_, fn, &ctx);
     stage_ms[1] = ms_since(t0);
@@ -145,6 +149,8 @@ EdgeList EdgeStage::run(const FrameInput& f, UfNode* forest, WorkerPool& pool, d
     out.count = total;
     out.code = code_.data();
     out.nodes = forest;
+    for (int b = 0; b < bands_; b++)
+        out.strong += strong_[b];
     return out;
 }
 

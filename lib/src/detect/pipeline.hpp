@@ -20,6 +20,7 @@
 #include <zynqtag/detector.hpp>
 #include <zynqtag/image.hpp>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -44,9 +45,11 @@ inline double wrap_pi(double a) {
     return a;
 }
 
-// A frame-size buffer of trivial elements, left uninitialized: the stages
-// write before they read, so the first frame pays page faults only for the
-// memory it touches, not for zero-filling the worst case.
+// A buffer of trivial elements, left uninitialized (the stages write before
+// they read). Per-pixel buffers are sized with resize(); buffers whose need
+// depends on the frame's content (edges, clustered pixels, segments, ...)
+// with fit(), which makes room for twice the need, so frames up to twice as
+// busy as the busiest so far allocate nothing.
 template <class T>
 class Buffer {
     static_assert(std::is_trivially_default_constructible<T>::value, "trivial elements only");
@@ -57,6 +60,20 @@ class Buffer {
             p_.reset(new T[n]);
             cap_ = n;
         }
+    }
+    // Room for n, discarding the contents when it grows.
+    void fit(size_t n) {
+        if (n > cap_)
+            resize(2 * n);
+    }
+    // Room for n, keeping the first `used` elements when it grows.
+    void fit_keep(size_t n, size_t used) {
+        if (n <= cap_)
+            return;
+        std::unique_ptr<T[]> q(new T[2 * n]);
+        std::copy(p_.get(), p_.get() + used, q.get());
+        p_ = std::move(q);
+        cap_ = 2 * n;
     }
     T& operator[](size_t i) { return p_[i]; }
     const T& operator[](size_t i) const { return p_[i]; }
@@ -118,6 +135,7 @@ struct EdgeList {
     uint32_t count = 0;
     const uint32_t* code = nullptr;  // per pixel: 4 packed costs (0xFF none), kNone if weak
     UfNode* nodes = nullptr;
+    uint32_t strong = 0;  // pixels with a node
 };
 
 class EdgeStage {
@@ -135,7 +153,8 @@ class EdgeStage {
 
     int min_mag_, max_edge_cost_, scale_;
     int bands_;
-    std::vector<uint32_t> hist_;  // per band: counting-sort histogram, then offsets
+    std::vector<uint32_t> hist_;    // per band: counting-sort histogram, then offsets
+    std::vector<uint32_t> strong_;  // per band: pixels with a node
     Buffer<uint32_t> code_, edges_;
 };
 
@@ -187,7 +206,6 @@ struct SegmentSet {
 class SegmentStage {
   public:
     explicit SegmentStage(const DetectorParams& p);
-    void resize(size_t max_clusters);
     SegmentSet run(const FrameInput& f, const ClusterSet& c, WorkerPool& pool);
     size_t bytes() const { return fits_.bytes() + segs_.bytes(); }
 
@@ -229,7 +247,7 @@ struct ChainSet {
 class ChainStage {
   public:
     ChainStage(const DetectorParams& p, const bool need_pol[2]);
-    void resize(int W, int H, size_t max_segments);
+    void resize(int W, int H);
     ChainSet run(const FrameInput& f, const SegmentSet& s);
     size_t bytes() const {
         return (gcount_.capacity() + gstart_.capacity()) * sizeof(uint32_t) + gids_.bytes() +
@@ -244,7 +262,6 @@ class ChainStage {
     Buffer<uint32_t> gids_;
     Buffer<SegmentLinks> links_;
     Buffer<uint32_t> child_;
-    size_t max_child_ = 0;
 };
 
 // ------------------------------------------------------------------- quads
@@ -266,14 +283,14 @@ class QuadStage {
     void resize(size_t pixels);
     QuadSet run(const SegmentSet& s, const ChainSet& c);
     size_t max_quads() const { return max_quads_; }
-    size_t bytes() const { return quads_.capacity() * sizeof(Quad); }
+    size_t bytes() const { return quads_.bytes(); }
 
   private:
     bool make_quad(const Segment* const path[4], int pol, Quad& q) const;
 
     double min_edge_, max_aspect_;
     bool need_pol_[2];
-    std::vector<Quad> quads_;
+    Buffer<Quad> quads_;
     size_t max_quads_ = 0;
 };
 
@@ -289,7 +306,6 @@ struct DecodeSet {
 class DecodeStage {
   public:
     DecodeStage(const DetectorParams& p, const std::vector<TagFamily>& fams, int threads);
-    void resize(size_t max_quads);
     DecodeSet run(const FrameInput& f, const QuadSet& q, WorkerPool& pool);
     size_t bytes() const { return results_.capacity() * sizeof(QuadResult); }
 
@@ -309,7 +325,6 @@ class DecodeStage {
 class ReconcileStage {
   public:
     ReconcileStage(const DetectorParams& p, const std::vector<TagFamily>& fams);
-    void resize(size_t max_detections) { dets_.reserve(max_detections); }
     const std::vector<Detection>& run(const DecodeSet& d);
     size_t bytes() const { return dets_.capacity() * sizeof(Detection); }
 

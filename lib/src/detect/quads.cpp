@@ -20,8 +20,6 @@ QuadStage::QuadStage(const DetectorParams& p, const bool need_pol[2])
 
 void QuadStage::resize(size_t pixels) {
     max_quads_ = std::max<size_t>(1024, pixels / 64);
-    if (quads_.size() < max_quads_)
-        quads_.resize(max_quads_);
 }
 
 QuadSet QuadStage::run(const SegmentSet& ss, const ChainSet& cs) {
@@ -60,6 +58,7 @@ QuadSet QuadStage::run(const SegmentSet& ss, const ChainSet& cs) {
                             dropped++;
                             continue;
                         }
+                        quads_.fit_keep(nq + 1, nq);
                         const Segment* path[4] = {&s0, &s1, &s2, &s3};
                         if (make_quad(path, pol, quads_[nq]))
                             nq++;

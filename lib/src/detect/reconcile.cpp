@@ -18,6 +18,9 @@ ReconcileStage::ReconcileStage(const DetectorParams& p, const std::vector<TagFam
 const std::vector<Detection>& ReconcileStage::run(const DecodeSet& ds) {
     dets_.clear();
     const int nf = ds.families;
+    const size_t n = static_cast<size_t>(ds.quads) * nf;
+    if (dets_.capacity() < n)
+        dets_.reserve(2 * n);
     for (int qi = 0; qi < ds.quads; qi++) {
         for (int f = 0; f < nf; f++) {
             const QuadResult& r = ds.result[static_cast<size_t>(qi) * nf + f];

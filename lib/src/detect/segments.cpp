@@ -13,11 +13,6 @@ namespace detail {
 
 SegmentStage::SegmentStage(const DetectorParams& p) : min_length_(p.min_segment_length) {}
 
-void SegmentStage::resize(size_t max_clusters) {
-    fits_.resize(max_clusters);
-    segs_.resize(max_clusters);
-}
-
 bool SegmentStage::fit(const FrameInput& f, const ClusterSet& cl, int c, Segment& s) const {
     const PlanesIn& in = f.planes;
     const uint32_t b = cl.start[c], e = cl.start[c + 1];
@@ -67,6 +62,8 @@ bool SegmentStage::fit(const FrameInput& f, const ClusterSet& cl, int c, Segment
 }
 
 SegmentSet SegmentStage::run(const FrameInput& f, const ClusterSet& c, WorkerPool& pool) {
+    fits_.fit(static_cast<size_t>(c.count));
+    segs_.fit(static_cast<size_t>(c.count));
     auto one = [&](int i, int) { fits_[i].valid = fit(f, c, i, fits_[i].seg); };
     parallel_for(pool, c.count, one);
     int ns = 0;

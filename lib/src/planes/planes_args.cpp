@@ -44,15 +44,22 @@ void check_plane(const char* name, const PlaneView<T>& p, int width, int height)
 
 }  // namespace
 
+void check_cpu_frame_size(int width, int height) {
+    const std::string size = std::to_string(width) + "x" + std::to_string(height);
+    if (width < ZT_MIN_WIDTH || height < ZT_MIN_HEIGHT)
+        throw InvalidArgument("frame size " + size + " is smaller than " +
+                              std::to_string(ZT_MIN_WIDTH) + "x" + std::to_string(ZT_MIN_HEIGHT));
+    if (width > kCpuMaxSide || height > kCpuMaxSide ||
+        static_cast<long long>(width) * height > kCpuMaxPixels)
+        throw InvalidArgument("frame size " + size + " is larger than the CPU path's " +
+                              std::to_string(kCpuMaxSide) + " per side and " +
+                              std::to_string(kCpuMaxPixels) + " pixels");
+}
+
 void check_planes_args(const GrayView& in, const PlanesOut& out) {
     if (in.data == nullptr)
         throw InvalidArgument("input frame has no data");
-    if (in.width < ZT_MIN_WIDTH || in.width > ZT_MAX_WIDTH || in.height < ZT_MIN_HEIGHT ||
-        in.height > ZT_MAX_HEIGHT)
-        throw InvalidArgument(
-            "frame size " + std::to_string(in.width) + "x" + std::to_string(in.height) +
-            " is outside " + std::to_string(ZT_MIN_WIDTH) + "x" + std::to_string(ZT_MIN_HEIGHT) +
-            ".." + std::to_string(ZT_MAX_WIDTH) + "x" + std::to_string(ZT_MAX_HEIGHT));
+    check_cpu_frame_size(in.width, in.height);
     if (in.stride < in.width)
         throw InvalidArgument("input stride " + std::to_string(in.stride) +
                               " is smaller than the width " + std::to_string(in.width));
