@@ -8,8 +8,10 @@
 #   make -C hls csim        the g++ C simulation (= make hls-csim at the top)
 #
 # Variables: BOARD=snickerdoodle (xc7z010clg400-1, default) | black (xc7z020clg400-3)
-#            CLOCK_MHZ=100 (default) | 150   CSIM=1|0   OUT=build   JOBS=2
+#            CLOCK_MHZ=100 (default) | 150 (the PS7 makes it 1000/7 = 142.86 MHz)
+#            CSIM=1|0   OUT=build   JOBS=2
 #            PS7_PRESET=<krtkl PS7 preset file> (optional, see vivado/zt_bd.tcl)
+#            DDR_MB=512|1024 (default: the board's, 512 Snickerdoodle, 1024 Black)
 
 BOARD      ?= snickerdoodle
 CLOCK_MHZ  ?= 100
@@ -17,6 +19,7 @@ CSIM       ?= 1
 OUT        ?= build
 JOBS       ?= 2
 PS7_PRESET ?=
+DDR_MB     ?=
 
 ifeq ($(BOARD),snickerdoodle)
 NAME := zynqtag-snickerdoodle
@@ -95,7 +98,7 @@ bitstream: need-bitstream-tools need-tb $(BITBIN)
 
 $(BIT): $(IP_STAMP) vivado/zt_bd.tcl vivado/build_bitstream.tcl
 	ZT_BOARD=$(BOARD) ZT_CLOCK_MHZ=$(CLOCK_MHZ) ZT_IP_DIR=$(IP_DIR) ZT_OUT=$(OUT_ABS) \
-	  ZT_JOBS=$(JOBS) ZT_PS7_PRESET=$(PS7_PRESET) \
+	  ZT_JOBS=$(JOBS) ZT_PS7_PRESET=$(PS7_PRESET) ZT_DDR_MB=$(DDR_MB) \
 	  vivado -mode batch -nojournal -log $(OUT_ABS)/vivado-$(NAME).log \
 	  -source vivado/build_bitstream.tcl
 

@@ -73,9 +73,9 @@ set_part $part
 create_clock -period $period -name default
 set_clock_uncertainty 12.5%
 
-# 32-bit AXI addresses (the Zynq-7000's): each pointer argument is one 8-byte
-# register slot, as include/zynqtag/regs.h lays them out (tests/hls/regmap_check
-# fails if this line goes).
+# 32-bit AXI addresses (the Zynq-7000's): the m_axi ports drive 32-bit
+# addresses, the plane addresses are the 32-bit SRC_ADDR..THETA_ADDR arguments
+# of include/zynqtag/regs.h (tests/hls/regmap_check fails if this line goes).
 config_interface -m_axi_addr64=false
 # Streams between the DATAFLOW processes are FIFOs of the depths set in the source.
 config_dataflow -default_channel fifo

@@ -5,7 +5,10 @@
 #
 # Environment:
 #   ZT_BOARD       snickerdoodle (xc7z010clg400-1, default) | black (xc7z020clg400-3)
-#   ZT_CLOCK_MHZ   FCLK_CLK0 and the core's clock: 100 (default) or 150
+#   ZT_CLOCK_MHZ   FCLK_CLK0 as the PS7 is asked for it: 100 (default) or 150; the
+#                  IO PLL's integer dividers give 100 and 1000/7 = 142.86 MHz
+#   ZT_DDR_MB      the board's DDR: 512 (Snickerdoodle, default there) or 1024
+#                  (Snickerdoodle Black, default there; or a board with more)
 #   ZT_IP_DIR      the exported core (run_hls.tcl's solution .../impl/ip)   required
 #   ZT_OUT         output folder                                            default hls/build
 #   ZT_PS7_PRESET  optional PS7 preset file from krtkl (see zt_bd.tcl)
@@ -28,9 +31,15 @@ set preset [env_or ZT_PS7_PRESET ""]
 set jobs [env_or ZT_JOBS 2]
 
 switch -- $board {
-    snickerdoodle { set part xc7z010clg400-1; set name zynqtag-snickerdoodle }
-    black         { set part xc7z020clg400-3; set name zynqtag-snickerdoodle-black }
+    snickerdoodle { set part xc7z010clg400-1; set name zynqtag-snickerdoodle; set ddr 512 }
+    black         { set part xc7z020clg400-3; set name zynqtag-snickerdoodle-black; set ddr 1024 }
     default       { error "ZT_BOARD=$board: use snickerdoodle or black" }
+}
+set ddr [env_or ZT_DDR_MB $ddr]
+switch -- $mhz {
+    100     { set actual_mhz 100.0 }
+    150     { set actual_mhz [expr {1000.0 / 7}] }
+    default { error "ZT_CLOCK_MHZ=$mhz: use 100 or 150 (which the PS7 makes 142.86 MHz)" }
 }
 if {$ip_dir eq "" || ![file exists [file join $ip_dir component.xml]]} {
     error "ZT_IP_DIR='$ip_dir' holds no exported core (component.xml): run make -C hls ip first"
@@ -42,7 +51,12 @@ set_property ip_repo_paths [list [file normalize $ip_dir]] [current_project]
 update_ip_catalog
 
 source [file join $here zt_bd.tcl]
-zt_create_bd $mhz $preset
+zt_create_bd $mhz $ddr $preset
+# The rate the PS7 will really give FCLK_CLK0 (integer dividers of the IO PLL).
+set act [get_property CONFIG.PCW_ACT_FPGA0_PERIPHERAL_FREQMHZ [get_bd_cells ps7]]
+if {$act ne "" && abs($act - $actual_mhz) > 0.01} {
+    error "FCLK_CLK0: the PS7 gives $act MHz, not the [format %.2f $actual_mhz] MHz this flow budgets"
+}
 
 set bd [get_files zt_bd.bd]
 generate_target all $bd
@@ -61,7 +75,7 @@ open_run impl_1
 report_utilization -file [file join $out $name-utilization.rpt]
 report_timing_summary -file [file join $out $name-timing.rpt]
 if {[get_property SLACK [get_timing_paths -max_paths 1 -nworst 1 -setup]] < 0} {
-    puts "WARNING: $name misses timing at $mhz MHz, see $name-timing.rpt"
+    puts "WARNING: $name misses timing at [format %.2f $actual_mhz] MHz, see $name-timing.rpt"
 }
 file copy -force [file join [get_property DIRECTORY [get_runs impl_1]] zt_bd_wrapper.bit] \
     [file join $out $name.bit]

@@ -17,7 +17,7 @@
 //  - ZT_REG_SPAN is the end of the last argument's 8-byte slot, no more, no less;
 //  - the block protocol is ap_ctrl_hs on the same bundle, and regs.h's
 //    handshake registers sit where Vitis HLS puts them (0x00/0x04/0x08/0x0c);
-//  - run_hls.tcl sets 32-bit m_axi addresses, so each pointer is one 8-byte slot.
+//  - run_hls.tcl sets 32-bit m_axi addresses, as the 32-bit address arguments assume.
 //
 // Usage: zt_hls_regmap_check --hls FILE --regs FILE --tcl FILE [--self-test]
 // --self-test applies a series of deliberate alterations to copies of the same
@@ -304,7 +304,7 @@ std::vector<std::string> check(const std::string& hls, const std::string& regs,
     if (!std::regex_search(tcl, addr32))
         errs.push_back(
             "run_hls.tcl does not set config_interface -m_axi_addr64=false "
-            "(32-bit addresses, one 8-byte slot per pointer)");
+            "(32-bit AXI addresses, as the 32-bit plane-address registers assume)");
     return errs;
 }
 

@@ -4,9 +4,10 @@
 # their arguments. The checks then prove what the scripts would ask the tools
 # for: the right part per board, clock period, steps per variable, files that
 # exist, 32-bit m_axi addresses, and a block design with the control port on
-# M_AXI_GP0 at 0x43C00000, all masters on a 64-bit S_AXI_HP0, the interrupt on
-# IRQ_F2P, FCLK_CLK0 as the only clock, one HP master per m_axi bundle of the
-# HLS source, and bitstream names that match the device-tree overlays.
+# M_AXI_GP0 at 0x43C00000, each m_axi bundle of the HLS source on a 64-bit HP
+# port of its own through an AXI4-to-AXI3 converter (no crossbar), each seeing
+# the board's whole DDR, the interrupt on IRQ_F2P, FCLK_CLK0 as the only clock,
+# and bitstream names that match the device-tree overlays.
 # It also reads hls/zt_core.cpp for what the source states for synthesis:
 # inlining (set_directive_inline for exactly the pixel.h functions the core
 # calls, listed in PIXEL_CALLS by tests/hls/pixel_calls.sh from the compiled
@@ -39,7 +40,7 @@ proc check {cond what} {
 # commands; returns the list of recorded calls {command arg...}, or
 # {ERROR message} if the script raised an error.
 proc dry_run {script env_vars stubs {preamble ""}} {
-    foreach k {CSIM CSYNTH COSIM EXPORT ZT_BOARD ZT_CLOCK_MHZ ZT_OUT ZT_IP_DIR ZT_PS7_PRESET ZT_JOBS} {
+    foreach k {CSIM CSYNTH COSIM EXPORT ZT_BOARD ZT_CLOCK_MHZ ZT_OUT ZT_IP_DIR ZT_PS7_PRESET ZT_JOBS ZT_DDR_MB} {
         catch {unset ::env($k)}
     }
     foreach {k v} $env_vars { set ::env($k) $v }
@@ -159,7 +160,7 @@ close [open $impl_dir/zt_bd_wrapper.bit w]
 # connections read as "cell/pin".
 set viv_preamble [string map [list @IMPL@ $impl_dir] {
     proc create_bd_cell {args} { lappend ::calls [linsert $args 0 create_bd_cell]; return [lindex $args end] }
-    foreach p {get_bd_pins get_bd_intf_pins get_bd_addr_spaces get_bd_addr_segs get_files get_runs} {
+    foreach p {get_bd_pins get_bd_intf_pins get_bd_addr_spaces get_bd_addr_segs get_files get_runs get_bd_cells} {
         proc $p {args} { return [lindex $args end] }
     }
     proc current_project {args} { return prj }
@@ -224,8 +225,11 @@ foreach {- label lmin lmax lavg} [regexp -all -inline \
 }
 check {[llength $counted] == 13} "13 loops have a LOOP_TRIPCOUNT: $counted"
 
-foreach {board part name mhz} {snickerdoodle xc7z010clg400-1 zynqtag-snickerdoodle 100
-                               black xc7z020clg400-3 zynqtag-snickerdoodle-black 150} {
+# The HP port of each m_axi bundle (zt_bd.tcl): one master per port.
+set hp_of {gmem_src 0 gmem_mag 1 gmem_blur 2 gmem_theta 3}
+check {[lsort [dict keys $hp_of]] eq [lsort $bundles]} "every m_axi bundle has an HP port of its own"
+foreach {board part name mhz ddr} {snickerdoodle xc7z010clg400-1 zynqtag-snickerdoodle 100 512
+                                   black xc7z020clg400-3 zynqtag-snickerdoodle-black 150 1024} {
     set out $work/viv-$board
     set c [dry_run $bitstream_tcl [list ZT_BOARD $board ZT_CLOCK_MHZ $mhz ZT_IP_DIR $fake_ip \
         ZT_OUT $out] $viv_stubs $viv_preamble]
@@ -239,12 +243,17 @@ foreach {board part name mhz} {snickerdoodle xc7z010clg400-1 zynqtag-snickerdood
     # PS7 configuration
     set ps7 {}
     foreach s [calls_of $c set_property] {
-        if {[lindex $s 1] eq "-dict" && [lindex $s 3] eq "ps7"} { set ps7 [lindex $s 2] }
+        if {[lindex $s 1] eq "-dict" && [lindex $s 3] eq "ps7"} { set ps7 [dict merge $ps7 [lindex $s 2]] }
     }
-    set want [list CONFIG.PCW_USE_M_AXI_GP0 1 CONFIG.PCW_USE_S_AXI_HP0 1 \
-        CONFIG.PCW_S_AXI_HP0_DATA_WIDTH 64 CONFIG.PCW_USE_FABRIC_INTERRUPT 1 \
+    set want [list CONFIG.PCW_USE_M_AXI_GP0 1 CONFIG.PCW_USE_FABRIC_INTERRUPT 1 \
         CONFIG.PCW_IRQ_F2P_INTR 1 CONFIG.PCW_EN_CLK0_PORT 1 CONFIG.PCW_FPGA0_PERIPHERAL_FREQMHZ $mhz \
-        CONFIG.PCW_GPIO_EMIO_GPIO_ENABLE 1 CONFIG.PCW_GPIO_EMIO_GPIO_IO 1]
+        CONFIG.PCW_GPIO_EMIO_GPIO_ENABLE 1 CONFIG.PCW_GPIO_EMIO_GPIO_IO 1 \
+        CONFIG.PCW_UIPARAM_DDR_MEMORY_TYPE {LPDDR 2} CONFIG.PCW_UIPARAM_DDR_BUS_WIDTH {32 Bit} \
+        CONFIG.PCW_UIPARAM_DDR_DEVICE_CAPACITY "[expr {$ddr * 8}] MBits" \
+        CONFIG.PCW_UIPARAM_DDR_FREQ_MHZ 400]
+    foreach hp {0 1 2 3} {
+        lappend want CONFIG.PCW_USE_S_AXI_HP$hp 1 CONFIG.PCW_S_AXI_HP${hp}_DATA_WIDTH 64
+    }
     foreach {k v} $want {
         set got [expr {[dict exists $ps7 $k] ? [dict get $ps7 $k] : "(unset)"}]
         check {$got eq $v} "$board: ps7 $k = $v (got $got)"
@@ -263,18 +272,21 @@ foreach {board part name mhz} {snickerdoodle xc7z010clg400-1 zynqtag-snickerdood
         }
         return 0
     }
-    check {[connected $nets ps7/M_AXI_GP0 sc_ctrl/S00_AXI] && \
-           [connected $nets sc_ctrl/M00_AXI zt_core_0/s_axi_control]} \
-        "$board: control port on M_AXI_GP0"
-    set i 0
-    foreach b $bundles {
-        check {[connected $nets zt_core_0/m_axi_$b sc_hp/S0${i}_AXI]} \
-            "$board: m_axi_$b into the HP SmartConnect (S0${i}_AXI)"
-        incr i
+    check {[connected $nets ps7/M_AXI_GP0 pc_ctrl/S_AXI] && \
+           [connected $nets pc_ctrl/M_AXI zt_core_0/s_axi_control]} \
+        "$board: control port on M_AXI_GP0 through a protocol converter"
+    set cells [join [calls_of $c create_bd_cell]]
+    check {[string first smartconnect $cells] < 0 && [string first axi_interconnect $cells] < 0} \
+        "$board: no crossbar (SmartConnect or AXI Interconnect) in the design"
+    foreach {b hp} $hp_of {
+        check {[connected $nets zt_core_0/m_axi_$b pc_hp$hp/S_AXI] && \
+               [connected $nets pc_hp$hp/M_AXI ps7/S_AXI_HP$hp]} \
+            "$board: m_axi_$b onto S_AXI_HP$hp through its own AXI4-to-AXI3 converter"
     }
-    check {[connected $nets sc_hp/M00_AXI ps7/S_AXI_HP0]} "$board: SmartConnect onto S_AXI_HP0"
     check {[connected $nets zt_core_0/interrupt ps7/IRQ_F2P]} "$board: interrupt on IRQ_F2P"
-    foreach p {ps7/M_AXI_GP0_ACLK ps7/S_AXI_HP0_ACLK zt_core_0/ap_clk sc_ctrl/aclk sc_hp/aclk} {
+    foreach p {ps7/M_AXI_GP0_ACLK ps7/S_AXI_HP0_ACLK ps7/S_AXI_HP1_ACLK ps7/S_AXI_HP2_ACLK
+               ps7/S_AXI_HP3_ACLK zt_core_0/ap_clk pc_ctrl/aclk pc_hp0/aclk pc_hp1/aclk
+               pc_hp2/aclk pc_hp3/aclk} {
         check {[connected $nets ps7/FCLK_CLK0 $p]} "$board: FCLK_CLK0 clocks $p"
     }
     check {[connected $nets rst_fclk0/peripheral_aresetn zt_core_0/ap_rst_n]} \
@@ -282,9 +294,11 @@ foreach {board part name mhz} {snickerdoodle xc7z010clg400-1 zynqtag-snickerdood
     check {[connected $nets ps7/GPIO_O rst_gpio_or/Op1] && [connected $nets ps7/GPIO_T rst_gpio_or/Op2] \
            && [connected $nets rst_gpio_or/Res rst_fclk0/aux_reset_in]} \
         "$board: EMIO GPIO\[0\] (O or T) is the driver's reset, into aux_reset_in"
-    check {[connected $nets rst_fclk0/interconnect_aresetn sc_hp/aresetn] && \
-           [connected $nets rst_fclk0/interconnect_aresetn sc_ctrl/aresetn]} \
-        "$board: the interconnects reset with the core"
+    set all_reset 1
+    foreach pc {pc_ctrl pc_hp0 pc_hp1 pc_hp2 pc_hp3} {
+        if {![connected $nets rst_fclk0/interconnect_aresetn $pc/aresetn]} { set all_reset 0 }
+    }
+    check {$all_reset} "$board: the converters reset with the core"
 
     # Addresses
     set ctrl_ok 0
@@ -292,15 +306,37 @@ foreach {board part name mhz} {snickerdoodle xc7z010clg400-1 zynqtag-snickerdood
     foreach a [calls_of $c assign_bd_address] {
         if {[lsearch -exact $a zt_core_0/s_axi_control/Reg] >= 0 && \
             [lsearch -exact $a 0x43C00000] >= 0} { set ctrl_ok 1 }
-        if {[lsearch -exact $a ps7/S_AXI_HP0/HP0_DDR_LOWOCM] >= 0} {
-            foreach b $bundles {
-                if {[lsearch -exact $a zt_core_0/Data_m_axi_$b] >= 0} { lappend hp_seen $b }
+        foreach {b hp} $hp_of {
+            if {[lsearch -exact $a ps7/S_AXI_HP$hp/HP${hp}_DDR_LOWOCM] >= 0 && \
+                [lsearch -exact $a zt_core_0/Data_m_axi_$b] >= 0 && \
+                [lsearch -exact $a ${ddr}M] >= 0 && [lsearch -exact $a 0x00000000] >= 0} {
+                lappend hp_seen $b
             }
         }
     }
     check {$ctrl_ok} "$board: control registers at 0x43C00000"
-    check {[lsort $hp_seen] eq [lsort $bundles]} "$board: every master maps DDR through HP0 ($hp_seen)"
+    check {[lsort $hp_seen] eq [lsort $bundles]} \
+        "$board: every master sees the board's $ddr MB of DDR from 0 through its HP port ($hp_seen)"
 }
+
+# A Snickerdoodle sold with 1 GB: ZT_DDR_MB widens every master's window.
+set c [dry_run $bitstream_tcl [list ZT_IP_DIR $fake_ip ZT_OUT $work/viv-1g ZT_DDR_MB 1024] \
+    $viv_stubs $viv_preamble]
+set wide 0
+foreach a [calls_of $c assign_bd_address] {
+    if {[lsearch -exact $a 1024M] >= 0} { incr wide }
+}
+check {$wide == 4} "ZT_DDR_MB=1024: all 4 masters see 1 GB ($wide)"
+set c [dry_run $bitstream_tcl [list ZT_IP_DIR $fake_ip ZT_OUT $work/viv-2g ZT_DDR_MB 2048] \
+    $viv_stubs $viv_preamble]
+check {[lindex $c 0 0] eq "ERROR"} "ZT_DDR_MB=2048 is refused: [lindex $c 0 1]"
+# With krtkl's PS7 preset, the preset describes the DDR (nothing here overrides it).
+close [open $work/preset.tcl w]
+set c [dry_run $bitstream_tcl [list ZT_IP_DIR $fake_ip ZT_OUT $work/viv-preset \
+    ZT_PS7_PRESET $work/preset.tcl] $viv_stubs $viv_preamble]
+check {[string first PCW_UIPARAM_DDR [join [calls_of $c set_property]]] < 0 && \
+       [string first PCW_IMPORT_BOARD_PRESET [join [calls_of $c set_property]]] >= 0} \
+    "a PS7 preset sets the DDR; the flow's own LPDDR2 settings stay out of its way"
 
 set c [dry_run $bitstream_tcl [list ZT_IP_DIR $work/nowhere ZT_OUT $work/viv-noip] $viv_stubs $viv_preamble]
 check {[lindex $c 0 0] eq "ERROR"} "no exported core: a clear error: [lindex $c 0 1]"
