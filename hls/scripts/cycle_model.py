@@ -17,6 +17,13 @@ when its output FIFO is full, so its latency adds to the fill, not to II=1.
   gradient_window  (H + 1) x (W + 1)
 
 usage: cycle_model.py WIDTH HEIGHT [FIFO_DEPTH] [STAGE_LATENCY]
+       cycle_model.py --check ZT_CORE_CPP
+  --check: the model against the source and the formula docs/hls.md uses. For
+  each windowed process, the model's loop must run as many iterations as the
+  `total` of that loop in hls/zt_core.cpp (its expression evaluated at several
+  sizes) and as its LOOP_TRIPCOUNT says at 16x16, 2048x2048 and 640x480, read
+  and write W x H values; the modelled cycles must lie between the formula
+  3W + H(W+3) + (W+1) and that plus the pipeline latencies.
 """
 import sys
 from collections import deque
@@ -73,7 +80,64 @@ def simulate(w, h, depth=16, latency=4):
     return t
 
 
+LOOPS = {"vblur": ("blur_vertical", "VBLUR"), "hblur": ("blur_horizontal", "HBLUR"),
+         "gradient": ("gradient_window", "GRAD")}
+
+
+def source_loops(path):
+    """{kind: (total expression, (min, max, avg) tripcount)} from zt_core.cpp."""
+    import re
+    src = open(path).read()
+    out = {}
+    for kind, (func, label) in LOOPS.items():
+        body = src[src.index("void " + func + "("):]
+        body = body[:body.index("\n}\n")]
+        total = re.search(r"const uint32_t total = ([^;]+);", body).group(1)
+        trip = re.search(label + r":\s*for[^\n]*\n(?:#pragma HLS PIPELINE[^\n]*\n)?"
+                         r"#pragma HLS LOOP_TRIPCOUNT min = (\d+) max = (\d+) avg = (\d+)",
+                         body)
+        out[kind] = (total, tuple(int(x) for x in trip.groups()))
+    return out
+
+
+def c_eval(expr, w, h):
+    """Evaluates a total expression of zt_core.cpp (C arithmetic on the sizes)."""
+    env = {"pixels": w * h, "width": w, "height": h, "kLag": 3}
+    return eval(expr.replace("uint32_t{width}", "width"), {"__builtins__": {}}, env)
+
+
+def check(path):
+    loops = source_loops(path)
+    bad = 0
+    for w, h in ((16, 16), (23, 19), (97, 61), (640, 480)):
+        for kind in LOOPS:
+            its = list(iterations(kind, w, h))
+            reads = sum(1 for r, _ in its if r)
+            writes = sum(1 for _, wr in its if wr)
+            want = c_eval(loops[kind][0], w, h)
+            ok = len(its) == want and reads == w * h and writes == w * h
+            bad += not ok
+            print(f"{'ok  ' if ok else 'FAIL'} {w}x{h} {kind}: {len(its)} iterations "
+                  f"(source: {loops[kind][0]} = {want}), {reads} reads, {writes} writes")
+        latency = 4
+        cycles = simulate(w, h, 16, latency)
+        formula = 3 * w + h * (w + 3) + (w + 1)
+        ok = formula <= cycles <= formula + 3 * (latency + 1)
+        bad += not ok
+        print(f"{'ok  ' if ok else 'FAIL'} {w}x{h}: {cycles} cycles modelled, formula {formula}")
+    for kind, (total, trip) in loops.items():
+        want = tuple(sum(1 for _ in iterations(kind, w, h))
+                     for w, h in ((16, 16), (2048, 2048), (640, 480)))
+        ok = trip == want
+        bad += not ok
+        print(f"{'ok  ' if ok else 'FAIL'} {LOOPS[kind][1]} LOOP_TRIPCOUNT {trip}, model {want}")
+    print(f"cycle model check: {bad} failure(s)")
+    return 1 if bad else 0
+
+
 def main():
+    if len(sys.argv) == 3 and sys.argv[1] == "--check":
+        sys.exit(check(sys.argv[2]))
     if len(sys.argv) < 3:
         sys.exit(__doc__)
     w, h = int(sys.argv[1]), int(sys.argv[2])

@@ -159,6 +159,15 @@ else()
     COMMAND ${CMAKE_COMMAND} -E echo "tclsh not found: scripts/setup.sh must install tcl")
   set_tests_properties(hls.tcl_flow_dry_run PROPERTIES WILL_FAIL TRUE)
 endif()
+# The cycle model behind docs/hls.md's cycle budget runs the loops the source
+# has: iteration counts against each loop's `total` and LOOP_TRIPCOUNT, the
+# modelled cycles against the documented formula.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME hls.cycle_model
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/hls/scripts/cycle_model.py --check
+          ${PROJECT_SOURCE_DIR}/hls/zt_core.cpp)
+set_tests_properties(hls.cycle_model PROPERTIES LABELS hls TIMEOUT 120)
+
 # Without the tools, make -C hls ip|bitstream fail and say what is missing.
 add_test(NAME hls.make_without_tools
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_without_tools.sh ${PROJECT_SOURCE_DIR})
