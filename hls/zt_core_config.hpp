@@ -42,6 +42,8 @@
 #define ZT_HLS_BEAT_FIFO_DEPTH 32
 #define ZT_HLS_PIXEL_FIFO_DEPTH 16
 
-// C/RTL co-simulation: the m_axi depth pragmas (in 64-bit beats) must cover the
-// largest buffer the co-simulation testbench passes (zt_core_tb --quick).
+// C/RTL co-simulation: the m_axi depth pragmas (in 64-bit beats) must cover
+// what each port reaches from the pointer it is given (bus address 0 of its
+// memory; the plane lies a few guard beats in): every buffer of the
+// co-simulation testbench (zt_core_tb --quick) is exactly this long.
 #define ZT_HLS_COSIM_DEPTH_BEATS 65536

@@ -2,7 +2,8 @@
 # tools: ctest's "hls" label, run as its own make test step (the ctest step
 # leaves that label out). The Vitis/Vivado flows are `make -C hls ip|bitstream`.
 
-HLS_CSIM_TARGETS := zt_hls_csim zt_hls_regmap_check zt_hls_standin_test zt_hls_core_cxx14
+# zt_hls_all: every program the "hls" tests run (tests/hls/CMakeLists.txt).
+HLS_CSIM_TARGETS := zt_hls_all
 
 # Re-configures first: a build tree made before tests/hls/ existed does not know it.
 hls-csim: $(BUILD)/CMakeCache.txt

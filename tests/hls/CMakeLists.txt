@@ -174,3 +174,11 @@ add_test(NAME hls.make_without_tools
 set_tests_properties(hls.make_without_tools PROPERTIES SKIP_RETURN_CODE 77)
 set_tests_properties(hls.tcl_flow_dry_run hls.make_without_tools
   PROPERTIES LABELS hls TIMEOUT 60)
+
+# Everything the "hls" tests run, for `make hls-csim`.
+add_custom_target(zt_hls_all)
+add_dependencies(zt_hls_all zt_hls_csim zt_hls_regmap_check zt_hls_standin_test
+                 zt_hls_core_cxx14 zt_hls_decls_standins)
+if(TARGET zt_hls_csim_xilinx)
+  add_dependencies(zt_hls_all zt_hls_csim_xilinx zt_hls_decls_xilinx)
+endif()
