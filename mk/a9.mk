@@ -4,16 +4,21 @@
 #
 #   make a9-model               the small frame set (make test runs this)
 #   make a9-model A9_SET=full   every rendered scene and real photo
+#   make a9-calibrate           7-Zip's benchmark (Debian's armhf 7zip) through the model;
+#                               cached in $(BUILD)/a9/calib, make a9-model runs it first
 A9_SET ?= small
 A9_OUT := $(BUILD)/a9
 
-.PHONY: a9-plugins a9-model
+.PHONY: a9-plugins a9-model a9-calibrate
 
 a9-plugins:
 	tools/a9/qemu-plugins.sh $(A9_OUT)/plugins
 
 # Re-configures both trees: ones made before tools/a9/ existed do not know it.
-a9-model: a9-plugins $(BUILD)/CMakeCache.txt
+a9-calibrate: a9-plugins
+	python3 tools/a9/model.py calibrate --build $(BUILD)
+
+a9-model: a9-plugins a9-calibrate $(BUILD)/CMakeCache.txt
 	cmake -S . -B $(BUILD) > /dev/null
 	cmake --build $(BUILD) -j $(JOBS) --target zynqtag-render zt-a9-prepare zt-a9-frames
 	cmake -S . -B $(BUILD_ARM) -DCMAKE_BUILD_TYPE=$(CMAKE_TYPE) \

@@ -18,7 +18,8 @@ enum zt_a9_op {
     ZT_A9_BEGIN = 1,      /* a: region id: counting into it starts */
     ZT_A9_END = 2,        /* a: region id: counting into it stops */
     ZT_A9_DMA_REGION = 3, /* a: address, b: bytes: memory a device writes (planes) */
-    ZT_A9_DMA_WRITE = 4,  /* the device wrote every DMA region: their lines leave the caches */
+    ZT_A9_DMA_WRITE = 4,  /* a: address, b: bytes (0: every region): the device wrote it,
+                           * its lines leave the caches */
     ZT_A9_RESET = 5,      /* forget every DMA region */
 };
 

@@ -26,7 +26,8 @@
  *   E seq kind vcpu t_ns a b      an event: kind clk or mark (op in a)
  *   C vcpu value...               after each E: the counters of each vCPU
  *
- * Options: out=FILE, l1size=, l1assoc=, l2size=, l2assoc=, line= (bytes).
+ * Options: out=FILE, l1size=, l1assoc=, l2size=, l2assoc=, line= (bytes),
+ * hot=FILE (executions of each translated block, for finding hot loops).
  */
 #include <ctype.h>
 #include <inttypes.h>
@@ -86,7 +87,8 @@ typedef struct {
     bool last_store;
 } Vcpu;
 
-typedef struct {
+typedef struct TbInfo {
+    uint64_t vaddr, execs; /* for hot=FILE */
     int n;
     uint8_t cls[64]; /* class of each counted kind (distinct) */
     uint16_t cnt[64];
@@ -95,6 +97,8 @@ typedef struct {
     int nlines;
     uint16_t extra_ldm, extra_stm, extra_vfp, extra_neon;
 } TbInfo;
+static TbInfo **all_tbs;
+static size_t ntbs, tbs_cap;
 
 typedef struct {
     uint8_t cls;
@@ -108,8 +112,9 @@ static int line_shift = 5;
 static int l1_size = 32768, l1_assoc = 4, l2_size = 524288, l2_assoc = 8, line_bytes = 32;
 static FILE *out;
 static uint64_t seq;
+static const char *hot_path; /* hot=FILE: executions of every translated block */
 
-#define MAX_DMA 8
+#define MAX_DMA 128
 static struct {
     uint64_t lo, hi;
 } dma[MAX_DMA];
@@ -201,6 +206,7 @@ static void vcpu_tb_exec(unsigned int vi, void *udata)
 {
     const TbInfo *t = udata;
     Vcpu *v = &vcpus[vi % MAX_VCPUS];
+    ((TbInfo *)udata)->execs++; /* racy with threads: for hot=FILE only */
     v->c[C_tbs]++;
     v->c[C_insns] += t->n;
     for (int i = 0; i < t->ncls; i++)
@@ -459,6 +465,17 @@ static void vcpu_tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb)
     if (!t)
         return;
     t->n = (int)n;
+    t->vaddr = qemu_plugin_tb_vaddr(tb);
+    if (hot_path) {
+        pthread_mutex_lock(&out_lock);
+        if (ntbs == tbs_cap) {
+            tbs_cap = tbs_cap ? 2 * tbs_cap : 4096;
+            all_tbs = realloc(all_tbs, tbs_cap * sizeof(*all_tbs));
+        }
+        if (all_tbs)
+            all_tbs[ntbs++] = t;
+        pthread_mutex_unlock(&out_lock);
+    }
     uint64_t lastline = UINT64_MAX;
     for (size_t i = 0; i < n; i++) {
         struct qemu_plugin_insn *insn = qemu_plugin_tb_get_insn(tb, i);
@@ -524,17 +541,26 @@ static void snapshot(const char *kind, unsigned int vi, uint64_t a, uint64_t b)
     pthread_mutex_unlock(&out_lock);
 }
 
-static void dma_write(void)
+static void drop_range(uint64_t lo, uint64_t hi)
 {
-    /* the device wrote the regions: their lines leave every cache */
+    for (uint64_t l = lo >> line_shift; l <= (hi - 1) >> line_shift; l++) {
+        cache_drop(&l2, l);
+        for (int v = 0; v < MAX_VCPUS; v++)
+            if (vcpus[v].l1d.tags)
+                cache_drop(&vcpus[v].l1d, l);
+    }
+}
+
+/* the device wrote [a, a + len) (or, with len 0, every region): its lines
+ * leave every cache */
+static void dma_write(uint64_t a, uint64_t len)
+{
     pthread_mutex_lock(&l2_lock);
-    for (int i = 0; i < ndma; i++)
-        for (uint64_t l = dma[i].lo >> line_shift; l <= (dma[i].hi - 1) >> line_shift; l++) {
-            cache_drop(&l2, l);
-            for (int v = 0; v < MAX_VCPUS; v++)
-                if (vcpus[v].l1d.tags)
-                    cache_drop(&vcpus[v].l1d, l);
-        }
+    if (len)
+        drop_range(a, a + len);
+    else
+        for (int i = 0; i < ndma; i++)
+            drop_range(dma[i].lo, dma[i].hi);
     pthread_mutex_unlock(&l2_lock);
 }
 
@@ -559,7 +585,7 @@ static void vcpu_syscall(qemu_plugin_id_t id, unsigned int vi, int64_t num, uint
             dma[ndma].hi = a3 + a4;
             ndma++;
         } else if (a2 == ZT_A9_DMA_WRITE) {
-            dma_write();
+            dma_write(a3, a4);
         } else if (a2 == ZT_A9_RESET) {
             ndma = 0;
         }
@@ -584,6 +610,24 @@ static void plugin_exit(qemu_plugin_id_t id, void *p)
     (void)p;
     snapshot("exit", 0, 0, 0);
     fclose(out);
+    if (hot_path) {
+        FILE *h = fopen(hot_path, "w");
+        if (!h) {
+            perror(hot_path);
+            return;
+        }
+        /* vaddr, instructions, executions, then the block's class counts */
+        for (size_t i = 0; i < ntbs; i++) {
+            const TbInfo *t = all_tbs[i];
+            if (!t->execs)
+                continue;
+            fprintf(h, "%" PRIx64 " %d %" PRIu64, t->vaddr, t->n, t->execs);
+            for (int k = 0; k < t->ncls; k++)
+                fprintf(h, " %s=%u", counter_names[t->cls[k]], t->cnt[k]);
+            fputc('\n', h);
+        }
+        fclose(h);
+    }
 }
 
 static bool parse_int(const char *arg, const char *key, int *val)
@@ -612,6 +656,8 @@ QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_
     for (int i = 0; i < argc; i++) {
         if (!strncmp(argv[i], "out=", 4))
             path = argv[i] + 4;
+        else if (!strncmp(argv[i], "hot=", 4))
+            hot_path = argv[i] + 4;
         else if (!parse_int(argv[i], "l1size", &l1_size) &&
                  !parse_int(argv[i], "l1assoc", &l1_assoc) &&
                  !parse_int(argv[i], "l2size", &l2_size) &&

@@ -74,7 +74,7 @@ def core_cycles(c):
     return cyc
 
 
-def mem_cycles(c, dma="cached"):
+def mem_cycles(c, dma="cached", mhz=MHZ):
     """Cycles lost to the memory system. dma: how device-written memory is
     read: 'cached' (cold lines, as the cache simulation saw them) or
     'uncached' (every access is a bus transaction; its cache misses removed)."""
@@ -93,7 +93,8 @@ def mem_cycles(c, dma="cached"):
     rand = max(0, l2m - l2seq)
     # stores' share of the misses is cheaper (buffered)
     wr_share = min(1.0, l2wr / l2m) if l2m else 0.0
-    ddr = rand * DDR_NS * NS + l2seq * DDR_STREAM_NS * NS
+    ns = mhz / 1000.0
+    ddr = rand * DDR_NS * ns + l2seq * DDR_STREAM_NS * ns
     cyc += ddr * (1 - wr_share * (1 - DDR_STORE_FACTOR))
     return cyc
 
@@ -105,9 +106,9 @@ def dma_cycles(c, dma):
     return 0.0
 
 
-def cycles(c, dma="cached"):
-    return (core_cycles(c) + mem_cycles(c, dma) + dma_cycles(c, dma) +
-            c.get("syscalls", 0) * SYSCALL_US * MHZ)
+def cycles(c, dma="cached", mhz=MHZ):
+    return (core_cycles(c) + mem_cycles(c, dma, mhz) + dma_cycles(c, dma) +
+            c.get("syscalls", 0) * SYSCALL_US * mhz)
 
 
 def ms(cyc, mhz=MHZ):
@@ -259,6 +260,26 @@ def analyse(names, events, frames):
 ROWS = STAGES + ["other", "pose"]
 
 
+def analyse_streams(names, events):
+    """--streams 2: each thread's frames (detection + pose) from its own marks."""
+    out = []
+    open_ = {}
+    for i, e in enumerate(events):
+        if e["kind"] != "mark" or e["a"] not in (MARK_BEGIN, MARK_END):
+            continue
+        key = (e["vcpu"], e["b"])
+        if e["a"] == MARK_BEGIN:
+            open_[key] = i
+            continue
+        d = delta(names, events[open_.pop(key)], e).get(e["vcpu"], {})
+        if e["b"] == 1:
+            out.append({"vcpu": e["vcpu"], "detect": d})
+        else:
+            last = next(f for f in reversed(out) if f["vcpu"] == e["vcpu"])
+            last["pose"] = d
+    return out
+
+
 def split(c, dma):
     """(cycles of the work itself, cycles of reading device-written memory)."""
     if dma == "uncached":
@@ -362,29 +383,32 @@ def prepare_frames(build, outdir, full):
     return {f: v for f, v in frames.items() if v}
 
 
-def run_config(args, frames, mode, threads, workdir):
+def run_config(args, frames, mode, threads, workdir, streams=1):
     """All frames of all families in one mode: per-frame analyses + driver text."""
     res = []
     for fam, paths in frames.items():
-        prof = os.path.join(workdir, f"{mode}-{threads}t-{fam}.prof")
-        cmd = [os.path.join(args.armhf, "a9", "zt-a9-frames"), "--mode", mode, "--threads",
-               str(threads), "--family", fam] + paths
+        prof = os.path.join(workdir, f"{mode}-{threads}t-{streams}s-{fam}.prof")
+        opts = ["--mode", mode, "--threads", str(threads), "--streams", str(streams),
+                "--family", fam]
+        cmd = [os.path.join(args.armhf, "a9", "zt-a9-frames")] + opts + paths
         text = qemu(cmd, prof, args.plugins)
         names, events = read_profile(prof)
         drv = read_driver_output(text)
-        for fr, an in zip(drv, analyse(names, events, drv)):
-            an["tags"] = fr["tags"]
-            an["family"] = fam
-            res.append(an)
+        if streams > 1:
+            res += analyse_streams(names, events)
+        else:
+            for fr, an in zip(drv, analyse(names, events, drv)):
+                an["tags"] = fr["tags"]
+                an["family"] = fam
+                res.append(an)
         if args.host_check:
             host = subprocess.run(
-                [os.path.join(args.build, "a9", "zt-a9-frames"), "--no-times", "--mode", mode,
-                 "--threads", str(threads), "--family", fam] + paths,
+                [os.path.join(args.build, "a9", "zt-a9-frames"), "--no-times"] + opts + paths,
                 capture_output=True, text=True, check=True).stdout
             arm = "\n".join(line for line in text.splitlines() if not line.startswith("stage "))
             if arm.strip() != host.strip():
                 raise SystemExit(f"a9 model: the armhf build's detections differ from the "
-                                 f"host's ({mode}, {threads} threads, {fam})")
+                                 f"host's ({mode}, {threads} threads, {streams} streams, {fam})")
     return res
 
 
@@ -398,6 +422,21 @@ def summarize(per_frame, dma, invalidate):
     return {k: mean([t[k] for t in tabs]) for k in keys}
 
 
+def streams_summary(per_frame, dma, invalidate_lines):
+    """Two detectors, one per core, each on its own frames, running at once."""
+    t = []
+    read = []
+    for fr in per_frame:
+        c = add(fr["detect"], fr.get("pose", {}))
+        work, rd = split(c, dma)
+        if dma == "cached":
+            rd += invalidate_lines * INVALIDATE_CYCLES_PER_LINE
+        t.append(ms(work + rd))
+        read.append(ms(rd))
+    per = mean(t)
+    return {"per_frame_per_core": per, "read": mean(read), "frame_period": per / 2}
+
+
 def cmd_run(args):
     out = args.out
     os.makedirs(out, exist_ok=True)
@@ -407,6 +446,7 @@ def cmd_run(args):
     for mode in ("cpu", "fpga"):
         for th in (1, 2):
             configs[(mode, th)] = run_config(args, frames, mode, th, out)
+        configs[(mode, "2s")] = run_config(args, frames, mode, 1, out, streams=2)
     # lines of the planes (and the camera frame) the driver invalidates per frame
     plane_lines = (640 * 2 * 480 * 2 + 640 * 480) // 32
     inval_fpga = {fr["name"]: plane_lines for fr in configs[("fpga", 1)]}
@@ -429,6 +469,15 @@ def cmd_run(args):
             t["frame_period"] = t["total"]
             t["latency"] = t["total"]
         t["fps"] = 1000.0 / t["frame_period"]
+    two = {
+        "cpu": streams_summary(configs[("cpu", "2s")], "cached", 640 * 480 // 32),
+        "fpga": streams_summary(configs[("fpga", "2s")], "cached", plane_lines),
+        "fpga_uncached": streams_summary(configs[("fpga", "2s")], "uncached", 0),
+    }
+    for k, v in two.items():
+        if k.startswith("fpga"):
+            v["frame_period"] = max(v["frame_period"], FPGA_MS)
+        v["fps"] = 1000.0 / v["frame_period"]
     calib = None
     if args.calibration and os.path.exists(args.calibration):
         with open(args.calibration) as f:
@@ -451,6 +500,9 @@ def cmd_run(args):
         "fps": {k: round(table[k]["fps"], 2) for k in
                 ("cpu_1core", "cpu_2cores", "fpga_1core", "fpga_2cores",
                  "fpga_uncached_1core", "fpga_uncached_2cores")},
+        "fps_two_frames_in_flight": {k + "_2cores": round(v["fps"], 2) for k, v in two.items()},
+        "two_frames_in_flight_ms": {k: {a: round(b, 4) for a, b in v.items()}
+                                    for k, v in two.items()},
         "calibration_error_pct": calib["error_pct"] if calib else None,
         "calibration": calib,
         "ms": {k: {r: round(v, 4) for r, v in t.items()} for k, t in table.items()},
@@ -501,6 +553,18 @@ def format_table(table, report):
                  " | ".join(f"{table[c]['frame_period']:.2f}" for c, _ in cols) + " |")
     lines.append("| **FPS** | " + " | ".join(f"**{table[c]['fps']:.1f}**" for c, _ in cols) +
                  " |")
+    tw = report["two_frames_in_flight_ms"]
+    lines.append("")
+    lines.append("Two frames in flight instead (two detectors, one per core, each on its own "
+                 "frame, running at once; the latency stays one core's):")
+    lines.append("")
+    lines.append("| | CPU | FPGA | FPGA, uncached planes |")
+    lines.append("|---|---|---|---|")
+    lines.append("| ms per frame on its core | " + " | ".join(
+        f"{tw[k]['per_frame_per_core']:.2f}" for k in ("cpu", "fpga", "fpga_uncached")) + " |")
+    lines.append("| **FPS** | " + " | ".join(
+        f"**{1000 / tw[k]['frame_period']:.1f}**" for k in ("cpu", "fpga", "fpga_uncached")) +
+        " |")
     pf = report["parallel_fraction_insns"]
     lines.append("")
     lines.append(f"Instructions off the main thread with 2 workers: {100 * pf['cpu']:.0f} % "
@@ -523,6 +587,119 @@ def check_targets(report, args):
         raise SystemExit(1)
 
 
+# ------------------------------------------------------------- calibration
+# The published figure: 7-cpu.com's 7-Zip LZMA benchmark table, "Samsung
+# Exynos 4210 (Cortex-A9) 2 cores", one thread at 1200 MHz: compressing 790
+# MIPS, decompressing 1080 MIPS. The Exynos 4210 has a 1 MB L2; the model runs
+# with that L2 and clock (its DDR latency in ns as the Zynq's).
+PUBLISHED = {"cpu": "Samsung Exynos 4210 (Cortex-A9), 1 thread", "mhz": 1200.0,
+             "l2_bytes": 1 << 20, "compress_mips": 790.0, "decompress_mips": 1080.0,
+             "source": "7-cpu.com, 7-Zip LZMA benchmark table (ARM section)"}
+SEVENZIP_ARGS = ["b", "-mmt1", "-md22", "1"]
+
+
+def fetch_7zip(out):
+    """Debian's armhf 7zip, unpacked (not installed) under out/."""
+    ver = subprocess.run(["apt-cache", "policy", "7zip:armhf"], capture_output=True,
+                         text=True).stdout
+    m = re.search(r"Candidate: (\S+)", ver)
+    if not m or m.group(1) == "(none)":
+        raise SystemExit("a9 calibrate: no armhf 7zip package (apt-get update; "
+                         "dpkg --add-architecture armhf, scripts/setup.sh does both)")
+    ver = m.group(1)
+    root = os.path.join(out, "7zip-" + ver.replace(":", "_"))
+    exe = os.path.join(root, "usr", "bin", "7zz")
+    if not os.path.exists(exe):
+        os.makedirs(out, exist_ok=True)
+        for f in glob.glob(os.path.join(out, "7zip_*_armhf.deb")):
+            os.remove(f)
+        subprocess.run(["apt-get", "download", "-q", f"7zip:armhf={ver}"], cwd=out, check=True,
+                       stdout=subprocess.DEVNULL)
+        deb = glob.glob(os.path.join(out, "7zip_*_armhf.deb"))[0]
+        subprocess.run(["dpkg-deb", "-x", deb, root], check=True)
+    return ver, exe
+
+
+def parse_7z(text):
+    """(compress rating, decompress rating) of the one dictionary line."""
+    for line in text.splitlines():
+        m = re.match(r"\s*(\d+):\s+(\d+)\s+(\d+)\s+(\d+)\s+(\d+)\s+\|\s+(\d+)\s+(\d+)\s+"
+                     r"(\d+)\s+(\d+)", line)
+        if m:
+            return float(m.group(5)), float(m.group(9))
+    raise SystemExit("a9 calibrate: no rating line in 7zz's output")
+
+
+def sevenzip_phases(names, events):
+    """The compress and decompress phases: 7-Zip calls the clock (and times())
+    at every progress point and allocates its buffers between the phases, so
+    an interval with more than one system call besides the clock separates
+    them. Returns [(first, last)] event indices of the two longest runs."""
+    clk = [i for i, e in enumerate(events) if e["kind"] == "clk" and 0 in e["c"]]
+    runs, cur = [], [clk[0]]
+    for a, b in zip(clk, clk[1:]):
+        sc = events[b]["c"][0][names.index("syscalls")] - events[a]["c"][0][names.index("syscalls")]
+        if sc > 1:
+            runs.append(cur)
+            cur = [b]
+        else:
+            cur.append(b)
+    runs.append(cur)
+    # the freq test comes first; the benchmark phases are the two runs after it
+    # with the most clock calls
+    big = sorted(sorted(runs, key=len, reverse=True)[:2], key=lambda r: r[0])
+    if len(big) < 2 or min(len(r) for r in big) < 4:
+        raise SystemExit("a9 calibrate: cannot find 7-Zip's two benchmark phases")
+    return [(r[0], r[-1]) for r in big]
+
+
+def cmd_calibrate(args):
+    out = os.path.join(args.out, "calib")
+    ver, exe = fetch_7zip(out)
+    with open(os.path.join(args.plugins, ".stamp")) as f:
+        key = f"{ver} {f.read().strip()} {' '.join(SEVENZIP_ARGS)} {PUBLISHED['l2_bytes']}"
+    prof = os.path.join(out, "7zz.prof")
+    txt = os.path.join(out, "7zz.out")
+    keyf = os.path.join(out, "7zz.key")
+    if not (os.path.exists(keyf) and open(keyf).read() == key and os.path.exists(txt)):
+        print(f"a9 calibrate: running 7zz {' '.join(SEVENZIP_ARGS)} (7zip {ver}) under "
+              "qemu-arm with the a9prof plugin (a few minutes)", flush=True)
+        text = qemu([exe] + SEVENZIP_ARGS, prof, args.plugins, l2size=PUBLISHED["l2_bytes"])
+        with open(txt, "w") as f:
+            f.write(text)
+        with open(keyf, "w") as f:
+            f.write(key)
+    text = open(txt).read()
+    r_c, r_d = parse_7z(text)
+    names, events = read_profile(prof)
+    res = {}
+    for label, (a, b), rating in zip(("compress", "decompress"), sevenzip_phases(names, events),
+                                     (r_c, r_d)):
+        d = delta(names, events[a], events[b])[0]
+        t_host = (events[b]["t"] - events[a]["t"]) / 1e9
+        t_model = cycles(d, mhz=PUBLISHED["mhz"]) / (PUBLISHED["mhz"] * 1e6)
+        model_mips = rating * t_host / t_model
+        pub = PUBLISHED[label + "_mips"]
+        res[label] = {"printed_under_qemu_mips": rating, "host_s": round(t_host, 3),
+                      "model_s": round(t_model, 4), "instructions": d["insns"],
+                      "model_mips": round(model_mips, 1), "published_mips": pub,
+                      "error_pct": round(100 * (model_mips - pub) / pub, 1),
+                      "core_share": round(core_cycles(d) / cycles(d, mhz=PUBLISHED["mhz"]), 3)}
+    tot_model = (res["compress"]["model_mips"] + res["decompress"]["model_mips"]) / 2
+    tot_pub = (PUBLISHED["compress_mips"] + PUBLISHED["decompress_mips"]) / 2
+    calib = {"program": f"7zz {' '.join(SEVENZIP_ARGS)} (Debian 7zip {ver}, armhf)",
+             "published": PUBLISHED, "phases": res, "model_total_mips": round(tot_model, 1),
+             "published_total_mips": tot_pub,
+             "error_pct": round(100 * (tot_model - tot_pub) / tot_pub, 1)}
+    with open(os.path.join(args.out, "calibration.json"), "w") as f:
+        json.dump(calib, f, indent=1)
+    for k, v in res.items():
+        print(f"{k}: model {v['model_mips']:.0f} MIPS, published {v['published_mips']:.0f} "
+              f"({v['error_pct']:+.1f} %)")
+    print(f"total rating: model {tot_model:.0f}, published {tot_pub:.0f}: "
+          f"error {calib['error_pct']:+.1f} %")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -535,11 +712,19 @@ def main():
     r.add_argument("--calibration", default=None)
     r.add_argument("--host-check", action="store_true")
     r.add_argument("--targets", action="store_true", help="fail if a target is missed")
+    c = sub.add_parser("calibrate")
+    c.add_argument("--build", default="build")
+    c.add_argument("--plugins", default=None)
+    c.add_argument("--out", default=None)
     a = ap.parse_args()
     if a.cmd == "run":
         a.plugins = a.plugins or os.path.join(a.build, "a9", "plugins")
         a.out = a.out or os.path.join(a.build, "a9")
         cmd_run(a)
+    else:
+        a.plugins = a.plugins or os.path.join(a.build, "a9", "plugins")
+        a.out = a.out or os.path.join(a.build, "a9")
+        cmd_calibrate(a)
 
 
 if __name__ == "__main__":
