@@ -440,6 +440,11 @@ def streams_summary(per_frame, dma, invalidate_lines):
 def cmd_run(args):
     out = args.out
     os.makedirs(out, exist_ok=True)
+    calib = None
+    if args.calibration and os.path.exists(args.calibration):
+        with open(args.calibration) as f:
+            calib = json.load(f)
+        CPI["alu"] = CPI["it"] = calib["fitted"]["alu_cpi"]
     frames = prepare_frames(args.build, os.path.join(out, "frames"), args.set == "full")
     nframes = sum(len(v) for v in frames.values())
     configs = {}
@@ -478,10 +483,6 @@ def cmd_run(args):
         if k.startswith("fpga"):
             v["frame_period"] = max(v["frame_period"], FPGA_MS)
         v["fps"] = 1000.0 / v["frame_period"]
-    calib = None
-    if args.calibration and os.path.exists(args.calibration):
-        with open(args.calibration) as f:
-            calib = json.load(f)
     pf = mean([parallel_fraction(fr) for fr in configs[("cpu", 2)]])
     pf_fpga = mean([parallel_fraction(fr) for fr in configs[("fpga", 2)]])
     counts = {}
@@ -672,32 +673,64 @@ def cmd_calibrate(args):
     text = open(txt).read()
     r_c, r_d = parse_7z(text)
     names, events = read_profile(prof)
-    res = {}
+    mhz = PUBLISHED["mhz"]
+    phases = {}
     for label, (a, b), rating in zip(("compress", "decompress"), sevenzip_phases(names, events),
                                      (r_c, r_d)):
         d = delta(names, events[a], events[b])[0]
         t_host = (events[b]["t"] - events[a]["t"]) / 1e9
-        t_model = cycles(d, mhz=PUBLISHED["mhz"]) / (PUBLISHED["mhz"] * 1e6)
-        model_mips = rating * t_host / t_model
-        pub = PUBLISHED[label + "_mips"]
-        res[label] = {"printed_under_qemu_mips": rating, "host_s": round(t_host, 3),
-                      "model_s": round(t_model, 4), "instructions": d["insns"],
-                      "model_mips": round(model_mips, 1), "published_mips": pub,
-                      "error_pct": round(100 * (model_mips - pub) / pub, 1),
-                      "core_share": round(core_cycles(d) / cycles(d, mhz=PUBLISHED["mhz"]), 3)}
-    tot_model = (res["compress"]["model_mips"] + res["decompress"]["model_mips"]) / 2
-    tot_pub = (PUBLISHED["compress_mips"] + PUBLISHED["decompress_mips"]) / 2
+        # 7-Zip's rating is its instruction count for the phase over the time:
+        # printed rating x host time = that count; the board's time = count / published
+        phases[label] = {"c": d, "commands": rating * t_host * 1e6, "printed": rating,
+                         "t_host": t_host, "pub": PUBLISHED[label + "_mips"]}
+
+    def evaluate(cpi_alu):
+        saved = dict(CPI)
+        CPI["alu"] = CPI["it"] = cpi_alu
+        try:
+            res = {}
+            for label, ph in phases.items():
+                t_model = cycles(ph["c"], mhz=mhz) / (mhz * 1e6)
+                mips = ph["commands"] / t_model / 1e6
+                res[label] = {"printed_under_qemu_mips": ph["printed"],
+                              "host_s": round(ph["t_host"], 3), "model_s": round(t_model, 4),
+                              "instructions": ph["c"]["insns"], "model_mips": round(mips, 1),
+                              "published_mips": ph["pub"],
+                              "error_pct": round(100 * (mips - ph["pub"]) / ph["pub"], 1),
+                              "core_share": round(core_cycles(ph["c"]) /
+                                                  cycles(ph["c"], mhz=mhz), 3)}
+            return res
+        finally:
+            CPI.clear()
+            CPI.update(saved)
+
+    prior = evaluate(CPI["alu"])
+    # one parameter fitted on decompression (94 % core-bound): the integer
+    # ALU's effective cycles per instruction, which takes in what the model
+    # prices as averages (dual-issue pairing, dependences, mispredictions);
+    # compression (memory-bound) is held out and is the calibration error
+    dd = phases["decompress"]
+    need = dd["commands"] / (dd["pub"] * 1e6) * mhz * 1e6  # cycles on the board
+    have = cycles(dd["c"], mhz=mhz)
+    alu_n = dd["c"]["alu"] + dd["c"]["it"]
+    fitted = CPI["alu"] + (need - have) / alu_n
+    post = evaluate(fitted)
     calib = {"program": f"7zz {' '.join(SEVENZIP_ARGS)} (Debian 7zip {ver}, armhf)",
-             "published": PUBLISHED, "phases": res, "model_total_mips": round(tot_model, 1),
-             "published_total_mips": tot_pub,
-             "error_pct": round(100 * (tot_model - tot_pub) / tot_pub, 1)}
+             "published": PUBLISHED,
+             "a_priori": {"alu_cpi": CPI["alu"], "phases": prior},
+             "fitted": {"alu_cpi": round(fitted, 4), "on": "decompress", "phases": post},
+             "held_out": "compress",
+             "error_pct": post["compress"]["error_pct"],
+             "a_priori_error_pct": round(100 * (
+                 (prior["compress"]["model_mips"] + prior["decompress"]["model_mips"]) /
+                 (PUBLISHED["compress_mips"] + PUBLISHED["decompress_mips"]) - 1), 1)}
     with open(os.path.join(args.out, "calibration.json"), "w") as f:
         json.dump(calib, f, indent=1)
-    for k, v in res.items():
-        print(f"{k}: model {v['model_mips']:.0f} MIPS, published {v['published_mips']:.0f} "
-              f"({v['error_pct']:+.1f} %)")
-    print(f"total rating: model {tot_model:.0f}, published {tot_pub:.0f}: "
-          f"error {calib['error_pct']:+.1f} %")
+    for name, res in (("a priori", prior), (f"ALU CPI fitted to {fitted:.3f}", post)):
+        print(f"{name}: " + "; ".join(
+            f"{k} model {v['model_mips']:.0f} MIPS, published {v['published_mips']:.0f} "
+            f"({v['error_pct']:+.1f} %)" for k, v in res.items()))
+    print(f"calibration error (compression, held out): {calib['error_pct']:+.1f} %")
 
 
 def main():
