@@ -27,5 +27,5 @@ a9-model: a9-plugins a9-calibrate $(BUILD)/CMakeCache.txt
 	python3 tools/a9/model.py run --build $(BUILD) --armhf $(BUILD_ARM) --set $(A9_SET) \
 	        --host-check --calibration $(A9_OUT)/calibration.json
 
-# (TEST_STEPS once the Makefile has it; TEST_PREREQS works the same until then)
-TEST_PREREQS += a9-model
+# make test runs it as one of its steps (the small set)
+TEST_STEPS += a9-model
