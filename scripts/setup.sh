@@ -67,7 +67,7 @@ fi
 # installed qemu-user: a deb-src entry for each of this machine's Debian
 # mirrors, in a file of its own.
 SRC_LIST=/etc/apt/sources.list.d/zynqtag-src.sources
-if [ ! -f "$SRC_LIST" ]; then
+if [ "$profile" = test ] && [ ! -f "$SRC_LIST" ]; then
   src=""
   for f in /etc/apt/sources.list.d/*.sources; do
     [ -f "$f" ] && [ "$f" != "$SRC_LIST" ] || continue
