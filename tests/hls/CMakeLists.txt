@@ -78,13 +78,20 @@ add_test(NAME hls.standins_declare_as_xilinx
           -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_probe.cmake)
 set_tests_properties(hls.standins_declare_as_xilinx PROPERTIES LABELS hls TIMEOUT 60)
 
-# With Xilinx's own headers ($XILINX_HLS/include from a Vitis HLS installation,
-# or ZT_XILINX_HLS_INCLUDE=<a checkout of Xilinx/HLS_arbitrary_Precision_Types>/
-# include): the probe again, whose output must equal the same record, and the
-# whole C simulation built against those headers instead of the stand-ins.
+# With Xilinx's own headers: the whole C simulation built against them instead
+# of the stand-ins. ZT_XILINX_HLS_INCLUDE=<a checkout of
+# Xilinx/HLS_arbitrary_Precision_Types>/include, the open-source headers the
+# record was written from, also runs the probe against them, whose output must
+# equal the record. Without it, $XILINX_HLS/include of a Vitis HLS installation
+# is used for the C simulation only: Vitis's own headers are a later version,
+# whose declarations may legitimately differ from the record (the probe still
+# runs as zt_hls_decls_xilinx, to compare by hand).
 set(ZT_XILINX_HLS_INCLUDE "" CACHE PATH
-    "Xilinx's hls_stream.h and ap_int.h (default: $XILINX_HLS/include when set)")
-if(NOT ZT_XILINX_HLS_INCLUDE AND DEFINED ENV{XILINX_HLS})
+    "Xilinx/HLS_arbitrary_Precision_Types/include (default for the csim: $XILINX_HLS/include)")
+set(zt_xilinx_record_check FALSE)
+if(ZT_XILINX_HLS_INCLUDE)
+  set(zt_xilinx_record_check TRUE)
+elseif(DEFINED ENV{XILINX_HLS})
   set(ZT_XILINX_HLS_INCLUDE "$ENV{XILINX_HLS}/include")
 endif()
 if(ZT_XILINX_HLS_INCLUDE AND EXISTS "${ZT_XILINX_HLS_INCLUDE}/hls_stream.h")
@@ -94,11 +101,15 @@ if(ZT_XILINX_HLS_INCLUDE AND EXISTS "${ZT_XILINX_HLS_INCLUDE}/hls_stream.h")
   set_target_properties(zt_hls_decls_xilinx PROPERTIES CXX_STANDARD 14 CXX_EXTENSIONS OFF)
   target_include_directories(zt_hls_decls_xilinx SYSTEM PRIVATE ${ZT_XILINX_HLS_INCLUDE})
   target_link_libraries(zt_hls_decls_xilinx PRIVATE zt_warnings)
-  add_test(NAME hls.xilinx_headers_declare_as_recorded
-    COMMAND ${CMAKE_COMMAND} -DPROBE=$<TARGET_FILE:zt_hls_decls_xilinx>
-            -DEXPECTED=${CMAKE_CURRENT_SOURCE_DIR}/hls_decls.expected
-            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/hls_decls_xilinx.txt
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_probe.cmake)
+  if(zt_xilinx_record_check)
+    add_test(NAME hls.xilinx_headers_declare_as_recorded
+      COMMAND ${CMAKE_COMMAND} -DPROBE=$<TARGET_FILE:zt_hls_decls_xilinx>
+              -DEXPECTED=${CMAKE_CURRENT_SOURCE_DIR}/hls_decls.expected
+              -DOUT=${CMAKE_CURRENT_BINARY_DIR}/hls_decls_xilinx.txt
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_probe.cmake)
+    set_tests_properties(hls.xilinx_headers_declare_as_recorded
+      PROPERTIES LABELS hls TIMEOUT 60)
+  endif()
 
   add_executable(zt_hls_csim_xilinx zt_core_tb.cpp ${PROJECT_SOURCE_DIR}/hls/zt_core.cpp)
   set_target_properties(zt_hls_csim_xilinx PROPERTIES CXX_STANDARD 14 CXX_EXTENSIONS OFF)
@@ -108,8 +119,7 @@ if(ZT_XILINX_HLS_INCLUDE AND EXISTS "${ZT_XILINX_HLS_INCLUDE}/hls_stream.h")
                         apriltag::apriltag zt_warnings zt_hls_pragmas)
   target_compile_options(zt_hls_csim_xilinx PRIVATE -O2)
   add_test(NAME hls.csim_xilinx_headers COMMAND zt_hls_csim_xilinx --skip max)
-  set_tests_properties(hls.xilinx_headers_declare_as_recorded hls.csim_xilinx_headers
-    PROPERTIES LABELS hls TIMEOUT 900)
+  set_tests_properties(hls.csim_xilinx_headers PROPERTIES LABELS hls TIMEOUT 900)
 else()
   add_test(NAME hls.csim_xilinx_headers COMMAND ${CMAKE_COMMAND} -E echo
     "Xilinx's headers are not installed (XILINX_HLS unset, ZT_XILINX_HLS_INCLUDE empty): skipped")
