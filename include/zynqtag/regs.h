@@ -54,9 +54,9 @@
  * (ap_vld) is set when the core writes the value and cleared when it is read.
  * The core writes both at the start of every run, valid or refused; after a
  * reset of the PL the data registers read 0 until the first run. So a driver
- * identifies the core by starting one refused run (all arguments 0: width 0 is
- * refused, no memory is touched, ap_done follows within a few clocks) and then
- * reading IDENT and VERSION.
+ * reads IDENT; if it reads 0, it starts one refused run (all arguments 0:
+ * width 0 is refused, no memory is touched, ap_done follows within a few
+ * clocks) and reads IDENT and VERSION again.
  */
 #define ZT_REG_IDENT			0x78	/* R: ZT_IDENT_VALUE */
 #define ZT_REG_IDENT_CTRL		0x7c	/* R/COR: ZT_REG_OUT_VLD */
