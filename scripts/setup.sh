@@ -14,12 +14,14 @@ profile=${1:-test}
 DEMO_PACKAGES=(
   build-essential cmake pkg-config
   libopencv-dev libapriltag-dev libeigen3-dev libdrm-dev
-  # zynqtag-track's command line (header-only)
-  libcli11-dev
+  # the programs' command lines and JSON output (tools/common; header-only)
+  libcli11-dev nlohmann-json3-dev
 )
 TEST_PACKAGES=(
   # host tests
   clang-format git libgtest-dev
+  # zynqtag-detect's GStreamer pipeline input in the tests (videotestsrc, appsink)
+  gstreamer1.0-plugins-base
   # fuzzing (libFuzzer) and sanitizers
   clang libclang-rt-14-dev
   # armhf cross build of lib/ and tools/, and user-mode runs of it

@@ -2,6 +2,8 @@
 // with libapriltag, false positives, threads, bad input.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -474,19 +476,41 @@ TEST(DetectCli, VideoFramesAreDetected) {
     char line[8192];
     int frames = 0, hits = 0;
     while (std::fgets(line, sizeof line, fp)) {
-        const std::string l = line;
-        EXPECT_NE(l.find("\"frame\": " + std::to_string(frames)), std::string::npos) << l;
-        hits += l.find("\"id\": 21,") != std::string::npos;
+        const auto rec = nlohmann::json::parse(line);
+        EXPECT_EQ(rec["frame"], frames) << line;
+        EXPECT_EQ(rec["schema"], 2) << line;
+        for (const auto& d : rec["detections"])
+            hits += d["id"] == 21;
         frames++;
     }
     std::fclose(fp);
     EXPECT_EQ(frames, 5);
     EXPECT_EQ(hits, 5);
+    // stderr is a file, not a terminal: no progress bar (nor anything else)
     fp = std::fopen(err.c_str(), "r");
     ASSERT_NE(fp, nullptr);
     const size_t n = std::fread(line, 1, sizeof line - 1, fp);
     line[n] = 0;
     std::fclose(fp);
-    EXPECT_NE(std::string(line).find("100%"), std::string::npos) << "no progress bar: " << line;
+    EXPECT_EQ(std::string(line), "") << "stderr of a run into files";
+
+    // On a terminal (script(1) gives the program a pty) the progress shows;
+    // --quiet drops it.
+    const std::string tty = dir + "/zt_detect_clip.tty";
+    for (const bool quiet : {false, true}) {
+        const std::string c = "script -qec '" + std::string(ZT_DETECT_CLI) +
+                              (quiet ? " --quiet" : "") + " --json " + video +
+                              " >/dev/null' /dev/null > " + tty;
+        ASSERT_EQ(std::system(c.c_str()), 0) << c;
+        fp = std::fopen(tty.c_str(), "r");
+        ASSERT_NE(fp, nullptr);
+        const size_t m = std::fread(line, 1, sizeof line - 1, fp);
+        line[m] = 0;
+        std::fclose(fp);
+        if (quiet)
+            EXPECT_EQ(std::string(line).find("100%"), std::string::npos) << line;
+        else
+            EXPECT_NE(std::string(line).find("100%"), std::string::npos) << "no progress: " << line;
+    }
 }
 #endif

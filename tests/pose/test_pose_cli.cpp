@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #ifndef ZT_RENDER_BIN
 #error "ZT_RENDER_BIN and ZT_DETECT_BIN must name the programs"
 #endif
@@ -75,17 +77,19 @@ TEST_F(PoseCli, CameraOptionGivesTheRenderedPose) {
                                     kCamera + " " + kDir + "cli_pose.png",
                                 &st);
     ASSERT_EQ(st, 0) << out;
-    for (const char* id : {"\"id\": 3", "\"id\": 4"}) {
-        const std::size_t d = out.find(id), g = truth_.find(id);
-        ASSERT_NE(d, std::string::npos) << out;
-        const auto t = array_after(out, "\"t\":", out.find("\"pose\"", d));
+    const auto rec = nlohmann::json::parse(out);
+    ASSERT_EQ(rec["detections"].size(), 2u) << out;
+    for (const auto& d : rec["detections"]) {
+        const std::string id = "\"id\": " + std::to_string(d["id"].get<int>());
+        const std::size_t g = truth_.find(id);
+        ASSERT_NE(g, std::string::npos) << out;
+        const auto t = d["pose"]["t"].get<std::vector<double>>();
         const auto tg = array_after(truth_, "\"t\":", truth_.find("\"pose\"", g));
         ASSERT_EQ(t.size(), 3u);
         ASSERT_EQ(tg.size(), 3u);
         EXPECT_LT(std::hypot(t[0] - tg[0], t[1] - tg[1], t[2] - tg[2]), 2e-3) << out;
-        const std::size_t pose = out.find("\"pose\"", d);
-        EXPECT_NE(out.find("\"error\"", pose), std::string::npos);
-        EXPECT_NE(out.find("\"alt\"", pose), std::string::npos);
+        EXPECT_TRUE(d["pose"]["error"].is_number()) << out;
+        EXPECT_TRUE(d["pose"].contains("alt")) << out;
     }
 }
 
@@ -114,10 +118,10 @@ TEST_F(PoseCli, CalibFileAndBundle) {
                                     " --bundle " + bundle + " " + kDir + "cli_pose.png",
                                 &st);
     ASSERT_EQ(st, 0) << out;
-    const std::size_t b = out.find("\"bundle\"");
-    ASSERT_NE(b, std::string::npos) << out;
-    EXPECT_NE(out.find("\"tags_used\": 2", b), std::string::npos) << out;
-    const auto t = array_after(out, "\"t\":", b);
+    const auto rec = nlohmann::json::parse(out);
+    ASSERT_TRUE(rec.contains("bundle")) << out;
+    EXPECT_EQ(rec["bundle"]["tags_used"], 2) << out;
+    const auto t = rec["bundle"]["pose"]["t"].get<std::vector<double>>();
     const auto tg =
         array_after(truth_, "\"t\":", truth_.find("\"pose\"", truth_.find("\"id\": 3")));
     ASSERT_EQ(t.size(), 3u);

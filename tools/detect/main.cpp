@@ -1,16 +1,22 @@
-// zynqtag-detect: AprilTag detection on images and videos, JSON Lines out.
+// zynqtag-detect: AprilTag detection on images, videos and live input, JSON Lines out.
 //
 //   zynqtag-detect --json --family tag36h11 scene.png clip.mp4
+//   zynqtag-detect --json /dev/video0
+//   zynqtag-detect --json 'videotestsrc num-buffers=10 ! videoconvert ! appsink'
+//   zynqtag-detect --json 'frames/img_%04d.png'
+//   ffmpeg -i clip.mp4 -f image2pipe -c:v pgm - | zynqtag-detect --json -
 //
 // One JSON object per image (per frame of a video) on stdout with --json,
 // otherwise a short human-readable listing. Corners follow apriltag 3's order
-// and pixel convention. A file that cannot be read is reported on stderr,
-// the run goes on, and the exit status is 1.
+// and pixel convention. An input that cannot be read is reported on stderr
+// (one line naming it), the run goes on, and the exit status is 1.
 #include <sys/stat.h>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,28 +27,21 @@
 #include <opencv2/videoio.hpp>
 
 #include <zynqtag/accel.hpp>
+#include <zynqtag/camera_source.hpp>
 #include <zynqtag/detector.hpp>
 #include <zynqtag/error.hpp>
 
-#include "../common/json.hpp"
-
+#include "cli.hpp"
+#include "media.hpp"
+#include "output.hpp"
+#include "pgm_stream.hpp"
 #include "pose_cli.hpp"
 
 namespace {
 
-const char* kUsage =
-    "usage: zynqtag-detect [options] IMAGE|VIDEO...\n"
-    "  --json              one JSON object per image / video frame on stdout (JSON Lines)\n"
-    "  --family NAME       tag family, repeatable (default tag36h11); --family list prints them\n"
-    "  --backend B         auto (default), cpu, v4l2 or v4l2=/dev/videoN: where the planes are "
-    "made\n"
-    "  --sigma S           blur sigma of the planes, pixels, 0..2 (default 0.8)\n"
-    "  --threads N         worker threads of the detector (default 1)\n"
-    "  --max-hamming N     bits the decoder may correct, 0..3 (default 2)\n"
-    "  --draw DIR          write each image with quads, ids and corner order drawn (corner 0 red,\n"
-    "                      1 green, 2 blue, 3 yellow) to DIR/NAME-tags.png\n"
-    "  --debug DIR         write each stage's picture (edges, clusters, segments, quads) to DIR\n"
-    "Images: PNG, JPEG, PGM (anything OpenCV reads); other files are opened as video.\n";
+using zt::tools::Json;
+
+constexpr const char* kProg = "zynqtag-detect";
 
 struct Options {
     bool json = false;
@@ -51,31 +50,45 @@ struct Options {
     double sigma = 0.8;
     int threads = 1;
     int max_hamming = 2;
+    long max_frames = 0;  // 0: all
+    std::string capture_size = "640x480";
     std::string draw_dir, debug_dir;
     std::vector<std::string> inputs;
     zt::cli::PoseCli pose;  // --tag-size, --camera, --calib, --bundle (pose_cli.hpp)
 };
 
-using zt::tools::json_escape;
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) {
+    g_stop = 1;
+}
 
 std::string base_name(const std::string& path) {
+    if (path == "-")
+        return "stdin";
     const size_t s = path.find_last_of('/');
     std::string b = s == std::string::npos ? path : path.substr(s + 1);
     const size_t d = b.find_last_of('.');
-    return d == std::string::npos || d == 0 ? b : b.substr(0, d);
+    b = d == std::string::npos || d == 0 ? b : b.substr(0, d);
+    for (char& c : b)  // a pipeline or a pattern as a file name
+        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.'))
+            c = '_';
+    return b.substr(0, 64);
 }
 
-bool is_image_name(const std::string& path) {
-    const size_t d = path.find_last_of('.');
-    if (d == std::string::npos)
-        return false;
-    std::string e = path.substr(d + 1);
-    for (char& c : e)
-        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    for (const char* k : {"png", "jpg", "jpeg", "pgm", "ppm", "pnm", "bmp", "tif", "tiff", "webp"})
-        if (e == k)
-            return true;
-    return false;
+// What an input argument is (docs/cli.md).
+enum class InputKind { Stdin, Device, Pipeline, Sequence, File };
+
+InputKind input_kind(const std::string& s) {
+    if (s == "-")
+        return InputKind::Stdin;
+    if (s.rfind("/dev/video", 0) == 0)
+        return InputKind::Device;
+    if (s.find('!') != std::string::npos)
+        return InputKind::Pipeline;
+    struct stat st;
+    if (s.find('%') != std::string::npos && ::stat(s.c_str(), &st) != 0)
+        return InputKind::Sequence;
+    return InputKind::File;
 }
 
 // Planes source: the detector's own CPU backend, or an Accelerator (the
@@ -83,7 +96,7 @@ bool is_image_name(const std::string& path) {
 class PlaneSource {
   public:
     explicit PlaneSource(const Options& o) : o_(o) {
-        std::string b = o.backend;
+        const std::string& b = o.backend;
         if (b == "cpu") {
             kind_ = zt::BackendKind::Cpu;
         } else if (b == "auto") {
@@ -93,10 +106,10 @@ class PlaneSource {
             if (b.size() > 5)
                 device_ = b.substr(5);
         } else {
-            throw zt::InvalidArgument(
+            throw zt::tools::UsageError(
                 "--backend: expected auto, cpu, v4l2 or v4l2=/dev/videoN, got '" + b + "'");
         }
-        description_ = "cpu";
+        backend_ = zt::tools::backend_json("cpu", "", "");
     }
 
     const std::vector<zt::Detection>& detect(zt::Detector& det, const zt::GrayView& g) {
@@ -111,8 +124,10 @@ class PlaneSource {
             c.height = g.height;
             c.sigma_centi = static_cast<int>(o_.sigma * 100 + 0.5);
             acc_ = zt::Accelerator::open(c);
-            description_ = acc_->description();
-            if (acc_->kind() == zt::BackendKind::Cpu) {
+            const bool cpu = acc_->kind() == zt::BackendKind::Cpu;
+            backend_ =
+                zt::tools::backend_json(cpu ? "cpu" : "v4l2", acc_->device(), acc_->reason());
+            if (cpu) {
                 // auto found no device, or the frame is larger than the FPGA
                 // core takes: the detector's own (threaded) CPU planes are the
                 // same bits, without a copy. Only the first is for good.
@@ -122,10 +137,15 @@ class PlaneSource {
             }
         }
         out_ = acc_->process(g);
-        const auto& r = det.detect(g, out_.planes());
-        return r;
+        return det.detect(g, out_.planes());
     }
-    const std::string& description() const { return description_; }
+    const Json& backend() const { return backend_; }
+    std::string text() const {
+        std::string t = backend_["kind"].get<std::string>();
+        if (backend_["device"].is_string())
+            t += " " + backend_["device"].get<std::string>();
+        return t;
+    }
 
   private:
     const Options& o_;
@@ -134,51 +154,74 @@ class PlaneSource {
     std::unique_ptr<zt::Accelerator> acc_;
     zt::Output out_;
     bool cpu_fallback_ = false;
-    std::string description_;
+    Json backend_;
 };
 
-void print_json(const std::string& image, int frame, const cv::Mat& g, const std::string& backend,
+Json corners_json(const double (&c)[4][2]) {
+    Json a = Json::array();
+    for (int k = 0; k < 4; k++)
+        a.push_back({zt::tools::rounded(c[k][0], 4), zt::tools::rounded(c[k][1], 4)});
+    return a;
+}
+
+void print_json(const std::string& image, long frame, int width, int height, const PlaneSource& src,
                 const zt::Detector& det, const std::vector<zt::Detection>& dets,
                 const zt::cli::PoseCli& pose) {
     const zt::DetectorStats& s = det.stats();
-    std::printf("{\"image\": \"%s\", ", json_escape(image).c_str());
+    Json rec;
+    rec["schema"] = zt::tools::kJsonSchema;
+    rec["image"] = image;
     if (frame >= 0)
-        std::printf("\"frame\": %d, ", frame);
-    std::printf(
-        "\"width\": %d, \"height\": %d, \"backend\": \"%s\", \"memory_mb\": %.1f, "
-        "\"timing_ms\": {",
-        g.cols, g.rows, json_escape(backend).c_str(), s.memory_bytes / 1048576.0);
+        rec["frame"] = frame;
+    rec["width"] = width;
+    rec["height"] = height;
+    rec["backend"] = src.backend();
+    rec["memory_mb"] = zt::tools::rounded(s.memory_bytes / 1048576.0, 1);
+    Json timing;
     for (int k = 0; k < zt::DetectorStats::kStages; k++)
-        std::printf("\"%s\": %.3f, ", zt::DetectorStats::kStageNames[k], s.stage_ms[k]);
-    std::printf("\"total\": %.3f}, \"detections\": [", s.total_ms);
-    for (size_t i = 0; i < dets.size(); i++) {
-        const zt::Detection& d = dets[i];
-        std::printf(
-            "%s{\"family\": \"%s\", \"id\": %d, \"hamming\": %d, \"margin\": %.3f, "
-            "\"center\": [%.4f, %.4f], \"corners\": [",
-            i ? ", " : "", d.family, d.id, d.hamming, d.margin, d.center[0], d.center[1]);
-        for (int k = 0; k < 4; k++)
-            std::printf("%s[%.4f, %.4f]", k ? ", " : "", d.corners[k][0], d.corners[k][1]);
-        std::printf("]%s}", pose.json(d, g.cols, g.rows).c_str());
+        timing[zt::DetectorStats::kStageNames[k]] = zt::tools::rounded(s.stage_ms[k], 3);
+    timing["total"] = zt::tools::rounded(s.total_ms, 3);
+    rec["timing_ms"] = timing;
+    Json list = Json::array();
+    for (const zt::Detection& d : dets) {
+        Json j;
+        j["family"] = d.family;
+        j["id"] = d.id;
+        j["hamming"] = d.hamming;
+        j["margin"] = zt::tools::rounded(d.margin, 3);
+        j["center"] = {zt::tools::rounded(d.center[0], 4), zt::tools::rounded(d.center[1], 4)};
+        j["corners"] = corners_json(d.corners);
+        pose.json(j, d, width, height);
+        list.push_back(std::move(j));
     }
-    std::printf("]%s}\n", pose.frame_json(dets, g.cols, g.rows).c_str());
-    std::fflush(stdout);
+    rec["detections"] = std::move(list);
+    pose.frame_json(rec, dets, width, height);
+    zt::tools::print_line(rec);
 }
 
-void print_text(const std::string& image, int frame, const zt::Detector& det,
-                const std::vector<zt::Detection>& dets, const cv::Mat& g,
+void print_text(const std::string& image, long frame, const zt::Detector& det,
+                const std::vector<zt::Detection>& dets, int width, int height,
                 const zt::cli::PoseCli& pose) {
+    using zt::tools::format_number;
     std::printf("%s", image.c_str());
     if (frame >= 0)
-        std::printf(" frame %d", frame);
+        std::printf(" frame %ld", frame);
     std::printf(": %zu tag(s), %.2f ms\n", dets.size(), det.stats().total_ms);
     for (const zt::Detection& d : dets) {
         std::printf("  %s id %d  hamming %d  margin %.1f  center (%.2f, %.2f)  corners", d.family,
                     d.id, d.hamming, d.margin, d.center[0], d.center[1]);
         for (int k = 0; k < 4; k++)
             std::printf(" (%.2f, %.2f)", d.corners[k][0], d.corners[k][1]);
-        std::printf("\n%s", pose.text(d, g.cols, g.rows).c_str());
+        std::printf("\n%s", pose.text(d, width, height).c_str());
     }
+    std::fflush(stdout);
+}
+
+// Text with a dark outline, readable on any background.
+void outlined_text(cv::Mat& im, const std::string& s, cv::Point at, double scale,
+                   const cv::Scalar& col) {
+    cv::putText(im, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, {0, 0, 0}, 3, cv::LINE_AA);
+    cv::putText(im, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, col, 1, cv::LINE_AA);
 }
 
 void draw(const std::string& dir, const std::string& name, const cv::Mat& gray,
@@ -199,12 +242,34 @@ void draw(const std::string& dir, const std::string& name, const cv::Mat& gray,
         for (int k = 0; k < 4; k++)
             cv::circle(im, pt(d.corners[k][0], d.corners[k][1]), 3 << sh, corner_col[k], 1,
                        cv::LINE_AA, sh);
-        const std::string label = std::string(d.family) + ":" + std::to_string(d.id);
-        cv::putText(im, label,
-                    cv::Point(static_cast<int>(d.center[0]) - 20, static_cast<int>(d.center[1])),
-                    cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 0, 255}, 1, cv::LINE_AA);
     }
     pose.draw(im, dets);  // pose axes, when poses are on
+    // Labels last, beside each tag (right of its corners, left when that
+    // leaves the picture), so they cover neither its border nor its axes.
+    for (const zt::Detection& d : dets) {
+        std::string label = std::string(d.family) + ":" + std::to_string(d.id);
+        if (const auto dist = pose.distance(d, gray.cols, gray.rows)) {
+            char b[32];
+            std::snprintf(b, sizeof b, " %.2f m", *dist);
+            label += b;
+        }
+        double x0 = 1e9, x1 = -1e9, y0 = 1e9;
+        for (int k = 0; k < 4; k++) {
+            x0 = std::min(x0, d.corners[k][0]);
+            x1 = std::max(x1, d.corners[k][0]);
+            y0 = std::min(y0, d.corners[k][1]);
+        }
+        const double scale = 0.45;
+        int base = 0;
+        const cv::Size ts = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, scale, 3, &base);
+        int x = static_cast<int>(x1) + 6;
+        if (x + ts.width > im.cols)
+            x = static_cast<int>(x0) - 6 - ts.width;
+        x = std::max(0, std::min(x, im.cols - ts.width));
+        const int y =
+            std::max(ts.height + 1, std::min(static_cast<int>(y0) + ts.height, im.rows - 2));
+        outlined_text(im, label, {x, y}, scale, {255, 0, 255});
+    }
     // NAME-tags.png: never the input's own name, so --draw . cannot overwrite it
     const std::string path = dir + "/" + name + "-tags.png";
     if (!cv::imwrite(path, im))
@@ -224,160 +289,264 @@ void write_debug(const std::string& dir, const std::string& name, const zt::Dete
     }
 }
 
-bool parse(int argc, char** argv, Options& o) {
-    for (int i = 1; i < argc; i++) {
-        const std::string a = argv[i];
-        auto value = [&](const char* name) -> std::string {
-            if (i + 1 >= argc)
-                throw zt::InvalidArgument(std::string(name) + " needs a value");
-            return argv[++i];
-        };
-        auto number = [&](const char* name, double lo, double hi) {
-            const std::string v = value(name);
-            char* end = nullptr;
-            const double d = std::strtod(v.c_str(), &end);
-            if (end == v.c_str() || *end != 0 || !(d >= lo && d <= hi))
-                throw zt::InvalidArgument(std::string(name) + ": expected a number in " +
-                                          std::to_string(lo) + ".." + std::to_string(hi) +
-                                          ", got '" + v + "'");
-            return d;
-        };
-        if (a == "--help" || a == "-h") {
-            std::fputs(kUsage, stdout);
-            std::fputs(zt::cli::PoseCli::usage(), stdout);
-            return false;
-        } else if (a == "--json") {
-            o.json = true;
-        } else if (a == "--family") {
-            const std::string f = value("--family");
-            if (f == "list") {
-                for (const std::string& n : zt::family_names())
-                    std::printf("%s\n", n.c_str());
-                return false;
-            }
-            o.families.push_back(f);
-        } else if (a == "--backend") {
-            o.backend = value("--backend");
-        } else if (a == "--sigma") {
-            o.sigma = number("--sigma", 0, 2);
-        } else if (a == "--threads") {
-            o.threads = static_cast<int>(number("--threads", 1, 64));
-        } else if (a == "--max-hamming") {
-            o.max_hamming = static_cast<int>(number("--max-hamming", 0, 3));
-        } else if (a == "--draw") {
-            o.draw_dir = value("--draw");
-        } else if (a == "--debug") {
-            o.debug_dir = value("--debug");
-        } else if (o.pose.parse_option(argc, argv, i)) {
-            // a pose option (pose_cli.hpp)
-        } else if (a.size() > 1 && a[0] == '-') {
-            throw zt::InvalidArgument("unknown option '" + a + "' (see --help)");
-        } else {
-            o.inputs.push_back(a);
-        }
-    }
-    if (o.families.empty())
-        o.families.push_back("tag36h11");
-    o.pose.finish();
-    if (o.inputs.empty())
-        throw zt::InvalidArgument("no input files (see --help)");
-    return true;
+cv::Mat to_gray(const cv::Mat& frame) {
+    cv::Mat gray;
+    if (frame.channels() == 1)
+        gray = frame;
+    else if (frame.channels() == 4)
+        cv::cvtColor(frame, gray, cv::COLOR_BGRA2GRAY);
+    else
+        cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
+    if (gray.depth() != CV_8U)
+        gray.convertTo(gray, CV_8U, gray.depth() == CV_16U ? 1.0 / 256 : 1.0);
+    if (!gray.isContinuous())
+        gray = gray.clone();
+    return gray;
 }
 
-void make_dir(const std::string& d) {
-    if (d.empty())
-        return;
-    if (::mkdir(d.c_str(), 0777) != 0 && errno != EEXIST)
-        throw zt::IoError(d + ": mkdir: " + std::strerror(errno), errno);
+// Frames of a cv::VideoCapture (a file, a pipeline, a sequence). Returns the frame count.
+long read_capture(cv::VideoCapture& cap, const std::string& name, const Options& o,
+                  const std::function<void(long, const cv::Mat&)>& one) {
+    const double total = cap.get(cv::CAP_PROP_FRAME_COUNT);
+    zt::tools::Progress progress(name);
+    cv::Mat frame;
+    long n = 0;
+    while (!g_stop && (o.max_frames <= 0 || n < o.max_frames)) {
+        bool ok;
+        {
+            zt::tools::StderrSilencer quiet;  // FFmpeg's own lines on damaged frames
+            ok = cap.read(frame);
+        }
+        if (!ok || frame.empty())
+            break;
+        one(n, to_gray(frame));
+        n++;
+        progress.update(n, total > 0 ? static_cast<long>(total) : 0);
+    }
+    return n;
+}
+
+long read_stdin(const Options& o, const std::function<void(long, const cv::Mat&)>& one) {
+    zt::tools::PgmStream in(stdin, "stdin");
+    cv::Mat gray;
+    long n = 0;
+    while (!g_stop && (o.max_frames <= 0 || n < o.max_frames) && in.next(gray)) {
+        one(n, gray);
+        n++;
+    }
+    return n;
+}
+
+long read_device(const std::string& dev, const Options& o,
+                 const std::function<void(long, const cv::Mat&)>& one) {
+    zt::CaptureConfig c;
+    c.device = dev;
+    std::sscanf(o.capture_size.c_str(), "%dx%d", &c.width, &c.height);
+    zt::CaptureSource cam(c);
+    cam.start();
+    long n = 0;
+    while (!g_stop && (o.max_frames <= 0 || n < o.max_frames)) {
+        const auto f = cam.dequeue();
+        if (!f)
+            throw zt::Timeout(dev + ": no frame within " + std::to_string(c.timeout_ms) + " ms");
+        const zt::GrayView& l = f->luma;
+        const cv::Mat gray(l.height, l.width, CV_8UC1, const_cast<uint8_t*>(l.data),
+                           static_cast<size_t>(l.stride));
+        try {
+            one(n, gray.isContinuous() ? gray : gray.clone());
+        } catch (...) {
+            cam.requeue(*f);
+            throw;
+        }
+        cam.requeue(*f);
+        n++;
+    }
+    cam.stop();
+    return n;
+}
+
+int run(Options& o) {
+    o.pose.finish();
+    if (o.families.empty())
+        o.families.push_back("tag36h11");
+    zt::tools::make_dirs(o.draw_dir);
+    zt::tools::make_dirs(o.debug_dir);
+    zt::DetectorParams p;
+    p.sigma = o.sigma;
+    p.threads = o.threads;
+    p.max_hamming = o.max_hamming;
+    p.debug = !o.debug_dir.empty();
+    std::unique_ptr<zt::Detector> det;
+    try {
+        det = std::make_unique<zt::Detector>(o.families, p);
+    } catch (const zt::InvalidArgument& e) {
+        throw zt::tools::UsageError(std::string("--family: ") + e.what());
+    }
+    PlaneSource src(o);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+
+    int failed = 0;
+    for (const std::string& path : o.inputs) {
+        const std::string name = path == "-" ? "stdin" : path;
+        auto one = [&](long frame, const cv::Mat& gray) {
+            o.pose.check_frame(gray.cols, gray.rows);
+            const zt::GrayView g{gray.data, gray.cols, gray.rows,
+                                 static_cast<std::ptrdiff_t>(gray.step)};
+            const std::vector<zt::Detection>& dets = src.detect(*det, g);
+            if (o.json)
+                print_json(name, frame, gray.cols, gray.rows, src, *det, dets, o.pose);
+            else
+                print_text(name, frame, *det, dets, gray.cols, gray.rows, o.pose);
+            std::string out = base_name(path);
+            if (frame >= 0)
+                out += "-" + std::to_string(frame);
+            if (!o.draw_dir.empty())
+                draw(o.draw_dir, out, gray, dets, o.pose);
+            if (!o.debug_dir.empty())
+                write_debug(o.debug_dir, out, *det);
+        };
+        try {
+            long n = 0;
+            switch (input_kind(path)) {
+                case InputKind::Stdin:
+                    n = read_stdin(o, one);
+                    if (n == 0)
+                        throw zt::IoError("stdin: no PGM frame");
+                    break;
+                case InputKind::Device:
+                    n = read_device(path, o, one);
+                    break;
+                case InputKind::Pipeline: {
+                    cv::VideoCapture cap;
+                    {
+                        zt::tools::StderrSilencer quiet;
+                        cap.open(path, cv::CAP_GSTREAMER);
+                    }
+                    if (!cap.isOpened())
+                        throw zt::IoError(
+                            "the GStreamer pipeline does not start (it must end in appsink; "
+                            "try it with gst-launch-1.0)");
+                    n = read_capture(cap, name, o, one);
+                    break;
+                }
+                case InputKind::Sequence: {
+                    cv::VideoCapture cap;
+                    {
+                        zt::tools::StderrSilencer quiet;
+                        cap.open(path, cv::CAP_IMAGES);
+                    }
+                    if (!cap.isOpened())
+                        throw zt::IoError(path + ": no file of the image sequence exists");
+                    n = read_capture(cap, name, o, one);
+                    if (n == 0)
+                        throw zt::IoError(path + ": no picture of the sequence could be read");
+                    break;
+                }
+                case InputKind::File: {
+                    struct stat st;
+                    if (::stat(path.c_str(), &st) != 0)
+                        throw zt::IoError(path + ": " + std::strerror(errno), errno);
+                    if (S_ISDIR(st.st_mode))
+                        throw zt::IoError(path + ": is a directory", EISDIR);
+                    if (!zt::tools::picture_format(path).empty()) {
+                        one(-1, zt::tools::read_gray_picture(path));
+                        break;
+                    }
+                    cv::VideoCapture cap;
+                    {
+                        zt::tools::StderrSilencer quiet;
+                        cap.open(path, cv::CAP_FFMPEG);
+                    }
+                    if (!cap.isOpened())
+                        throw zt::IoError(path + ": not a picture or a video (unknown format)");
+                    n = read_capture(cap, name, o, one);
+                    if (n == 0)
+                        throw zt::IoError(path + ": a video without a frame that can be decoded");
+                    break;
+                }
+            }
+        } catch (const zt::tools::UsageError&) {
+            throw;
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "%s: %s%s\n", kProg,
+                         std::string(e.what()).rfind(name, 0) == 0 ? "" : (name + ": ").c_str(),
+                         e.what());
+            failed++;
+        }
+    }
+    return failed ? 1 : 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+    zt::tools::quiet_opencv();
     Options o;
-    try {
-        if (!parse(argc, argv, o))
-            return 0;
-        make_dir(o.draw_dir);
-        make_dir(o.debug_dir);
-    } catch (const zt::Error& e) {
-        std::fprintf(stderr, "zynqtag-detect: %s\n", e.what());
-        return 2;
-    }
-    std::unique_ptr<zt::Detector> det;
-    std::unique_ptr<PlaneSource> src;
-    try {
-        zt::DetectorParams p;
-        p.sigma = o.sigma;
-        p.threads = o.threads;
-        p.max_hamming = o.max_hamming;
-        p.debug = !o.debug_dir.empty();
-        det = std::make_unique<zt::Detector>(o.families, p);
-        src = std::make_unique<PlaneSource>(o);
-    } catch (const zt::Error& e) {
-        std::fprintf(stderr, "zynqtag-detect: %s\n", e.what());
-        return 2;
-    }
-    int failed = 0;
-    auto one = [&](const std::string& name, int frame, const cv::Mat& gray) {
-        const zt::GrayView g{gray.data, gray.cols, gray.rows,
-                             static_cast<std::ptrdiff_t>(gray.step)};
-        const std::vector<zt::Detection>& dets = src->detect(*det, g);
-        if (o.json)
-            print_json(name, frame, gray, src->description(), *det, dets, o.pose);
-        else
-            print_text(name, frame, *det, dets, gray, o.pose);
-        std::string out = base_name(name);
-        if (frame >= 0)
-            out += "-" + std::to_string(frame);
-        if (!o.draw_dir.empty())
-            draw(o.draw_dir, out, gray, dets, o.pose);
-        if (!o.debug_dir.empty())
-            write_debug(o.debug_dir, out, *det);
+    auto app = zt::tools::make_app(
+        kProg,
+        "AprilTag detection on pictures, videos and live input; a listing, or JSON Lines "
+        "(--json). INPUT: a picture (PNG, JPEG, PGM...), a video file, /dev/videoN (a V4L2 "
+        "camera), a GStreamer pipeline ending in appsink, an image sequence pattern "
+        "(img_%04d.png), or - for a stream of PGM frames on stdin.");
+    app->add_option("INPUT", o.inputs, "what to detect tags in (see above)")->required();
+    app->add_flag("--json", o.json, "one JSON object per picture / frame on stdout (JSON Lines)");
+    app->add_option("--family", o.families, "tag family, repeatable (default tag36h11)")
+        ->type_name("NAME");
+    auto list_families = [] {
+        for (const std::string& n : zt::family_names())
+            std::printf("%s\n", n.c_str());
     };
-    for (const std::string& path : o.inputs) {
-        try {
-            struct stat st;
-            if (::stat(path.c_str(), &st) != 0)
-                throw zt::IoError(path + ": " + std::strerror(errno), errno);
-            cv::Mat gray;
-            if (is_image_name(path))
-                gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
-            if (!gray.empty()) {
-                one(path, -1, gray);
-                continue;
-            }
-            cv::VideoCapture cap(path);
-            if (!cap.isOpened())
-                throw zt::IoError(path + ": not an image or video OpenCV can read");
-            const double total = cap.get(cv::CAP_PROP_FRAME_COUNT);
-            cv::Mat frame;
-            int n = 0;
-            while (cap.read(frame)) {
-                if (frame.channels() == 1)
-                    gray = frame;
-                else
-                    cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
-                if (!gray.isContinuous())
-                    gray = gray.clone();
-                one(path, n, gray);
-                n++;
-                if (total > 0) {
-                    const int pct = static_cast<int>(100.0 * n / total);
-                    std::fprintf(stderr, "\r%s: [%-40.*s] %3d%% %d/%d", path.c_str(),
-                                 pct * 40 / 100, "########################################", pct, n,
-                                 static_cast<int>(total));
-                } else {
-                    std::fprintf(stderr, "\r%s: frame %d", path.c_str(), n);
-                }
-            }
-            std::fprintf(stderr, "\n");
-            if (n == 0)
-                throw zt::IoError(path + ": no frames could be decoded");
-        } catch (const std::exception& e) {
-            std::fprintf(stderr, "zynqtag-detect: %s\n", e.what());
-            failed++;
+    app->add_flag_callback(
+        "--list-families",
+        [&] {
+            list_families();
+            throw CLI::Success();
+        },
+        "print the tag families and exit");
+    app->add_option("--backend", o.backend,
+                    "where the planes are made: auto, cpu, v4l2 or v4l2=/dev/videoN")
+        ->type_name("B");
+    app->add_option("--sigma", o.sigma, "blur sigma of the planes in pixels")
+        ->type_name("S")
+        ->check(zt::tools::range(0, 2));
+    app->add_option("--threads", o.threads, "worker threads of the detector")
+        ->type_name("N")
+        ->check(zt::tools::range(1, 64, true));
+    app->add_option("--max-hamming", o.max_hamming, "bits the decoder may correct")
+        ->type_name("N")
+        ->check(zt::tools::range(0, 3, true));
+    app->add_option("--frames", o.max_frames,
+                    "stop each video or live input after N frames (0: all; live input runs "
+                    "until interrupted)")
+        ->type_name("N")
+        ->check(zt::tools::range(0, 1e9, true));
+    app->add_option("--capture-size", o.capture_size, "frame size asked of a /dev/videoN camera")
+        ->type_name("WxH")
+        ->check(CLI::Validator(
+            [](std::string& v) -> std::string {
+                int w = 0, h = 0;
+                char x = 0, extra = 0;
+                return std::sscanf(v.c_str(), "%d%c%d%c", &w, &x, &h, &extra) == 3 && x == 'x' &&
+                               w > 0 && h > 0
+                           ? ""
+                           : "expected WxH (e.g. 640x480), got '" + v + "'";
+            },
+            ""));
+    app->add_option("--draw", o.draw_dir,
+                    "write each picture with quads, ids, corner order (0 red, 1 green, 2 blue, "
+                    "3 yellow) and, with a pose, axes and distance to DIR/NAME-tags.png")
+        ->type_name("DIR");
+    app->add_option("--debug", o.debug_dir,
+                    "write each stage's picture (edges, clusters, segments, quads) to DIR")
+        ->type_name("DIR");
+    o.pose.add_options(*app);
+    // --family list, as before --list-families existed
+    for (int i = 1; i + 1 < argc; ++i)
+        if (!std::strcmp(argv[i], "--family") && !std::strcmp(argv[i + 1], "list")) {
+            list_families();
+            return 0;
         }
-    }
-    return failed ? 1 : 0;
+    app->footer("\nExit status: 0 ok, 1 an input could not be read, 2 usage.\n");
+    return zt::tools::run(*app, argc, argv, [&] { return run(o); });
 }

@@ -1,7 +1,5 @@
 #include "pose_cli.hpp"
 
-#include "../common/json.hpp"
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -12,27 +10,47 @@
 namespace zt::cli {
 namespace {
 
-using zt::tools::json_array;
-using zt::tools::json_escape;
-using zt::tools::json_number;
+using tools::Json;
+using tools::number;
 
-std::string pose_json(const PoseResult& p) {
-    std::string o = "{\"R\": " + json_array(p.best.pose.R) +
-                    ", \"t\": " + json_array(p.best.pose.t) +
-                    ", \"error\": " + json_number(p.best.error) + ", \"alt\": ";
-    if (p.alt.valid)
-        o += "{\"R\": " + json_array(p.alt.pose.R) + ", \"t\": " + json_array(p.alt.pose.t) +
-             ", \"error\": " + json_number(p.alt.error) + "}";
-    else
-        o += "null";
+Json array(const double* v, std::size_t n) {
+    Json a = Json::array();
+    for (std::size_t i = 0; i < n; ++i)
+        a.push_back(number(v[i]));
+    return a;
+}
+template <std::size_t N>
+Json array(const std::array<double, N>& v) {
+    return array(v.data(), N);
+}
+
+Json pose_json(const PoseResult& p) {
+    Json o;
+    o["R"] = array(p.best.pose.R);
+    o["t"] = array(p.best.pose.t);
+    o["error"] = number(p.best.error);
+    if (p.alt.valid) {
+        Json alt;
+        alt["R"] = array(p.alt.pose.R);
+        alt["t"] = array(p.alt.pose.t);
+        alt["error"] = number(p.alt.error);
+        o["alt"] = alt;
+    } else {
+        o["alt"] = nullptr;
+    }
     std::array<double, 6> sd;
     for (int k = 0; k < 6; ++k)
         sd[static_cast<std::size_t>(k)] =
             std::sqrt(std::max(0.0, p.covariance[static_cast<std::size_t>(7 * k)]));
+    o["std"] = array(sd);
     const CameraInTag c = camera_in_tag(p.best.pose);
-    o += ", \"std\": " + json_array(sd) + ", \"camera\": {\"R\": " + json_array(c.pose.R) +
-         ", \"t\": " + json_array(c.pose.t) + ", \"pitch\": " + json_number(c.pitch_deg) +
-         ", \"roll\": " + json_number(c.roll_deg) + ", \"yaw\": " + json_number(c.yaw_deg) + "}}";
+    Json cam;
+    cam["R"] = array(c.pose.R);
+    cam["t"] = array(c.pose.t);
+    cam["pitch"] = number(c.pitch_deg);
+    cam["roll"] = number(c.roll_deg);
+    cam["yaw"] = number(c.yaw_deg);
+    o["camera"] = cam;
     return o;
 }
 
@@ -46,32 +64,38 @@ double parse_size(const std::string& v) {
 
 }  // namespace
 
-const char* PoseCli::usage() {
-    return "Pose (tag in the camera frame, apriltag 3's convention; docs/pose.md):\n"
-           "  --tag-size M        tag size in metres across the border; ID=M or FAMILY:ID=M for\n"
-           "                      one id (repeatable)\n"
-           "  --camera fx,fy,cx,cy[,k1,k2,p1,p2[,k3]]  intrinsics and distortion (OpenCV's\n"
-           "                      pixel convention: centre of the top-left pixel is (0,0))\n"
-           "  --calib FILE        OpenCV calibration YAML/XML (camera_matrix, "
-           "distortion_coefficients)\n"
-           "  --bundle FILE       tag bundle layout (FAMILY ID SIZE X Y Z [RX RY RZ] per line):\n"
-           "                      one pose of the bundle from all of its tags seen\n"
-           "  with --draw, the pose axes are drawn (x red, y green, z blue)\n";
+void PoseCli::add_options(CLI::App& app) {
+    const char* g = "Pose (tag in the camera frame, apriltag 3's convention; docs/pose.md)";
+    app.add_option("--tag-size", size_specs_,
+                   "tag size in metres across the border; ID=M or FAMILY:ID=M for one id "
+                   "(repeatable)")
+        ->type_name("M")
+        ->group(g);
+    app.add_option("--camera", camera_spec_,
+                   "intrinsics and distortion fx,fy,cx,cy[,k1,k2,p1,p2[,k3]] (OpenCV's pixel "
+                   "convention: the centre of the top-left pixel is (0,0))")
+        ->type_name("K")
+        ->group(g);
+    app.add_option("--calib", calib_path_,
+                   "calibration file: OpenCV YAML/XML (camera_matrix, distortion_coefficients) "
+                   "or ROS camera_info YAML (plumb_bob or equidistant)")
+        ->type_name("FILE")
+        ->excludes("--camera")
+        ->group(g);
+    app.add_option("--bundle", bundle_path_,
+                   "tag bundle layout (FAMILY ID SIZE X Y Z [RX RY RZ] per line, or "
+                   "apriltag_ros tags.yaml): one pose of the bundle from all of its tags seen; "
+                   "with --draw, the pose axes are drawn (x red, y green, z blue)")
+        ->type_name("FILE")
+        ->group(g);
 }
 
-bool PoseCli::parse_option(int argc, char** argv, int& i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-        if (i + 1 >= argc)
-            throw InvalidArgument(a + " needs a value");
-        return argv[++i];
-    };
-    if (a == "--tag-size") {
-        const std::string v = value();
+void PoseCli::finish() {
+    for (const std::string& v : size_specs_) {
         const std::size_t eq = v.find('=');
         if (eq == std::string::npos) {
             default_size_ = parse_size(v);
-            return true;
+            continue;
         }
         const std::string key = v.substr(0, eq);
         const double s = parse_size(v.substr(eq + 1));
@@ -80,33 +104,19 @@ bool PoseCli::parse_option(int argc, char** argv, int& i) {
         char* end = nullptr;
         const long id = std::strtol(id_s.c_str(), &end, 10);
         if (id_s.empty() || *end != '\0' || id < 0)
-            throw InvalidArgument("--tag-size '" + v + "': expected M, ID=M or FAMILY:ID=M");
+            throw InvalidArgument("--tag-size: expected M, ID=M or FAMILY:ID=M, got '" + v + "'");
         if (colon == std::string::npos)
             id_size_[static_cast<int>(id)] = s;
         else
             family_id_size_[{key.substr(0, colon), static_cast<int>(id)}] = s;
-        return true;
     }
-    if (a == "--camera") {
-        camera_spec_ = value();
-        return true;
-    }
-    if (a == "--calib") {
-        calib_path_ = value();
-        return true;
-    }
-    if (a == "--bundle") {
-        bundle_path_ = value();
-        return true;
-    }
-    return false;
-}
-
-void PoseCli::finish() {
-    if (!camera_spec_.empty() && !calib_path_.empty())
-        throw InvalidArgument("--camera and --calib both given: use one");
+    if (!camera_spec_.empty())
+        try {
+            cam_ = CameraModel::parse(camera_spec_);
+        } catch (const InvalidArgument& e) {
+            throw InvalidArgument(std::string("--camera: ") + e.what());
+        }
     if (!camera_spec_.empty()) {
-        cam_ = CameraModel::parse(camera_spec_);
         have_camera_ = true;
     } else if (!calib_path_.empty()) {
         cam_ = read_opencv_calibration(calib_path_);
@@ -136,12 +146,21 @@ double PoseCli::size_for(const Detection& d) const {
     return default_size_;
 }
 
+void PoseCli::check_frame(int width, int height) const {
+    if (!have_camera_ || cam_.width <= 0 || cam_.height <= 0)
+        return;
+    if (cam_.width == width && cam_.height == height)
+        return;
+    const std::string file = calib_path_.empty() ? "--camera" : calib_path_;
+    throw IoError(std::to_string(width) + "x" + std::to_string(height) +
+                  " frame, but the calibration (" + file + ") is for " +
+                  std::to_string(cam_.width) + "x" + std::to_string(cam_.height) +
+                  " images (calibrate at this size, or give the frame size it was made for)");
+}
+
 CameraModel PoseCli::camera_for(int width, int height) const {
+    check_frame(width, height);
     CameraModel c = cam_;
-    if (c.width > 0 && c.height > 0 && (c.width != width || c.height != height))
-        throw InvalidArgument("the calibration is for " + std::to_string(c.width) + "x" +
-                              std::to_string(c.height) + " images, this one is " +
-                              std::to_string(width) + "x" + std::to_string(height));
     c.width = width;
     c.height = height;
     return c;
@@ -166,19 +185,34 @@ bool PoseCli::pose_of(const Detection& d, int width, int height, PoseResult& out
     return true;
 }
 
-std::string PoseCli::json(const Detection& d, int width, int height) const {
+void PoseCli::json(Json& rec, const Detection& d, int width, int height) const {
     if (!have_camera_)
-        return "";
+        return;
+    PoseResult p;
+    std::string why;
+    if (!pose_of(d, width, height, p, why)) {
+        rec["pose"] = nullptr;
+        rec["pose_failure"] = why;
+        return;
+    }
+    rec["pose"] = pose_json(p);
+}
+
+std::optional<double> PoseCli::distance(const Detection& d, int width, int height) const {
+    if (!have_camera_)
+        return std::nullopt;
     PoseResult p;
     std::string why;
     if (!pose_of(d, width, height, p, why))
-        return ", \"pose\": null, \"pose_failure\": \"" + json_escape(why) + "\"";
-    return ", \"pose\": " + pose_json(p);
+        return std::nullopt;
+    const auto& t = p.best.pose.t;
+    return std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
 }
 
-std::string PoseCli::frame_json(const std::vector<Detection>& dets, int width, int height) const {
+void PoseCli::frame_json(Json& rec, const std::vector<Detection>& dets, int width,
+                         int height) const {
     if (!have_bundle_)
-        return "";
+        return;
     std::vector<BundleObservation> seen;
     for (const auto& d : dets) {
         BundleObservation o;
@@ -189,15 +223,18 @@ std::string PoseCli::frame_json(const std::vector<Detection>& dets, int width, i
         seen.push_back(o);
     }
     int used = 0;
+    Json b;
     try {
         const PoseResult p =
             estimate_bundle_pose(bundle_, seen, camera_for(width, height), {}, &used);
-        return ", \"bundle\": {\"tags_used\": " + std::to_string(used) +
-               ", \"pose\": " + pose_json(p) + "}";
+        b["tags_used"] = used;
+        b["pose"] = pose_json(p);
     } catch (const InvalidArgument& e) {
-        return ", \"bundle\": {\"tags_used\": " + std::to_string(used) +
-               ", \"pose\": null, \"pose_failure\": \"" + json_escape(e.what()) + "\"}";
+        b["tags_used"] = used;
+        b["pose"] = nullptr;
+        b["pose_failure"] = e.what();
     }
+    rec["bundle"] = b;
 }
 
 std::string PoseCli::text(const Detection& d, int width, int height) const {
@@ -213,8 +250,8 @@ std::string PoseCli::text(const Detection& d, int width, int height) const {
                   "    pose: t = (%.4f, %.4f, %.4f) m, error %.3f px, alt error %s; camera pitch "
                   "%.2f roll %.2f yaw %.2f deg\n",
                   p.best.pose.t[0], p.best.pose.t[1], p.best.pose.t[2], p.best.error,
-                  p.alt.valid ? json_number(p.alt.error).c_str() : "none", c.pitch_deg, c.roll_deg,
-                  c.yaw_deg);
+                  p.alt.valid ? tools::format_number(p.alt.error).c_str() : "none", c.pitch_deg,
+                  c.roll_deg, c.yaw_deg);
     return b;
 }
 

@@ -3,15 +3,19 @@
 //   --camera fx,fy,cx,cy[,k1,k2,p1,p2[,k3]]  intrinsics, OpenCV's pixel convention
 //   --calib FILE                         OpenCV calibration YAML/XML instead
 //   --bundle FILE                        tag bundle layout: one pose from all its tags
-// main.cpp calls parse_option() for each argument it does not know, finish()
-// after parsing, and adds json()/frame_json() to its output and draw() to its
-// pictures.
+// main.cpp calls add_options() on its CLI11 app, finish() after parsing,
+// check_frame() before each frame, and adds json()/frame_json() to its output
+// and draw() to its pictures.
 #pragma once
 
 #include <map>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "cli.hpp"
+#include "output.hpp"
 
 #include <zynqtag/camera.hpp>
 #include <zynqtag/detector.hpp>
@@ -21,21 +25,24 @@ namespace zt::cli {
 
 class PoseCli {
   public:
-    static const char* usage();
-
-    // Consumes argv[i] (and its value, advancing i) when it is a pose option.
-    // Throws InvalidArgument for a bad value.
-    bool parse_option(int argc, char** argv, int& i);
+    // --tag-size, --camera, --calib, --bundle in their own group of the help.
+    void add_options(CLI::App& app);
     // Checks the combination and reads the files. Throws zt::Error.
     void finish();
     bool enabled() const { return have_camera_; }
 
-    // ", \"pose\": {...}" for one detection of a width x height frame (empty
-    // when poses are off; "\"pose\": null, \"pose_failure\": ..." when the
-    // detection has no size or its corners are degenerate).
-    std::string json(const Detection& d, int width, int height) const;
-    // ", \"bundle\": {...}" for a frame (empty without --bundle).
-    std::string frame_json(const std::vector<Detection>& dets, int width, int height) const;
+    // Throws IoError, before any work on the frame, when the calibration is
+    // for another image size (one the file does not scale to, see camera.hpp).
+    void check_frame(int width, int height) const;
+
+    // Adds "pose" (and, when there is none, "pose_failure") to one
+    // detection's record of a width x height frame; nothing when poses are off.
+    void json(tools::Json& rec, const Detection& d, int width, int height) const;
+    // Adds "bundle" to a frame's record (nothing without --bundle).
+    void frame_json(tools::Json& rec, const std::vector<Detection>& dets, int width,
+                    int height) const;
+    // The distance camera - tag centre in metres, when the detection has a pose.
+    std::optional<double> distance(const Detection& d, int width, int height) const;
     // Text lines for the human-readable listing.
     std::string text(const Detection& d, int width, int height) const;
     // Draws each posed tag's axes (x red, y green, z blue, half the tag size
@@ -50,6 +57,7 @@ class PoseCli {
 
     bool have_camera_ = false;
     std::string camera_spec_, calib_path_, bundle_path_;
+    std::vector<std::string> size_specs_;
     CameraModel cam_;
     double default_size_ = 0;
     std::map<int, double> id_size_;

@@ -17,17 +17,10 @@
 #include <zynqtag/cpu_planes.hpp>
 #include <zynqtag/error.hpp>
 
-namespace {
+#include "cli.hpp"
+#include "media.hpp"
 
-const char* kUsage =
-    "usage: zynqtag-planes [options] IMAGE...\n"
-    "  --out DIR       where to write NAME-blur.png, NAME-magnitude.png, NAME-theta.png\n"
-    "                  (default: the current directory)\n"
-    "  --sigma S       blur sigma in pixels, 0..2 (default 0.8)\n"
-    "  --impl NAME     optimized (default) or reference\n"
-    "  --raw           also write NAME.{blur,mag,theta}.raw (u8 / u16 little endian,\n"
-    "                  lines packed without padding)\n"
-    "  --gray-raw WxH  read IMAGE as raw 8-bit gray of that size instead of a picture\n";
+namespace {
 
 struct Stats {
     double min = 1e300, max = -1e300, mean = 0;
@@ -63,23 +56,41 @@ void write_raw(const std::string& path, const zt::PlaneView<T>& p) {
         throw zt::IoError(path + ": cannot write: " + std::strerror(errno));
 }
 
+struct Size {
+    int w = 0, h = 0;
+};
+
+// "WxH" of --gray-raw; the validator has checked the syntax.
+Size parse_size(const std::string& s) {
+    Size z;
+    char x = 0, extra = 0;
+    if (std::sscanf(s.c_str(), "%d%c%d%c", &z.w, &x, &z.h, &extra) != 3 || x != 'x' || z.w <= 0 ||
+        z.h <= 0 || z.w > 65535 || z.h > 65535)
+        z = {};
+    return z;
+}
+
 cv::Mat load(const std::string& path, const std::string& gray_raw) {
-    if (!gray_raw.empty()) {
-        int w = 0, h = 0;
-        if (std::sscanf(gray_raw.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0)
-            throw zt::InvalidArgument("--gray-raw '" + gray_raw + "': expected WxH");
-        std::ifstream f(path, std::ios::binary);
-        if (!f)
-            throw zt::IoError(path + ": cannot open: " + std::strerror(errno));
-        cv::Mat m(h, w, CV_8U);
-        f.read(reinterpret_cast<char*>(m.data), static_cast<std::streamsize>(w) * h);
-        if (f.gcount() != static_cast<std::streamsize>(w) * h)
-            throw zt::IoError(path + ": shorter than " + gray_raw + " bytes of gray");
-        return m;
-    }
-    cv::Mat m = cv::imread(path, cv::IMREAD_GRAYSCALE);
-    if (m.empty())
-        throw zt::IoError(path + ": cannot read the image (missing, unreadable or not a picture)");
+    if (gray_raw.empty())
+        return zt::tools::read_gray_picture(path);
+    const Size z = parse_size(gray_raw);
+    const std::string fmt = zt::tools::picture_format(path);
+    if (!fmt.empty())
+        throw zt::IoError(path + ": is a " + fmt +
+                          " picture, not raw gray (drop --gray-raw to read it as a picture)");
+    std::ifstream f(path, std::ios::binary | std::ios::ate);
+    if (!f)
+        throw zt::IoError(path + ": cannot open: " + std::strerror(errno), errno);
+    const std::streamoff size = f.tellg();
+    const std::streamoff want = static_cast<std::streamoff>(z.w) * z.h;
+    if (size != want)
+        throw zt::IoError(path + ": " + std::to_string(size) + " bytes, but " + gray_raw +
+                          " gray is " + std::to_string(want));
+    f.seekg(0);
+    cv::Mat m(z.h, z.w, CV_8U);
+    f.read(reinterpret_cast<char*>(m.data), want);
+    if (f.gcount() != want)
+        throw zt::IoError(path + ": read error: " + std::strerror(errno), errno);
     return m;
 }
 
@@ -137,9 +148,9 @@ void run(const std::string& path, const std::string& out, double sigma, bool ref
                 ++strong;
                 dir[t.at(x, y) >> 14] += 1;
             }
-    std::printf("%s: %dx%d, sigma %.2f (coefficients %u %u %u %u /1024), %s backend\n",
-                path.c_str(), img.cols, img.rows, sigma, k.c[0], k.c[1], k.c[2], k.c[3],
-                reference ? "reference" : "optimized CPU");
+    std::printf("%s: %dx%d, sigma %s (coefficients %u %u %u %u /1024), %s backend\n", path.c_str(),
+                img.cols, img.rows, zt::tools::format_number(sigma).c_str(), k.c[0], k.c[1], k.c[2],
+                k.c[3], reference ? "reference" : "optimized CPU");
     std::printf("  blurred    min %3.0f  max %3.0f  mean %7.2f\n", sb.min, sb.max, sb.mean);
     std::printf(
         "  magnitude  min %3.0f  max %4.0f  mean %7.2f  (Q9.4: /16 = gray levels per 2 px)\n",
@@ -156,62 +167,47 @@ void run(const std::string& path, const std::string& out, double sigma, bool ref
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::string out = ".", gray_raw;
+    zt::tools::quiet_opencv();
+    auto app = zt::tools::make_app(
+        "zynqtag-planes",
+        "Runs the pixel front (blur, gradient magnitude, theta) on images and writes each\n"
+        "plane as a picture, NAME-{blur,magnitude,theta}.png, with statistics on stdout.");
+    std::string out = ".", gray_raw, impl = "optimized";
     double sigma = 0.8;
-    bool reference = false, raw = false;
+    bool raw = false;
     std::vector<std::string> images;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        auto value = [&]() -> std::string {
-            if (i + 1 >= argc) {
-                std::fprintf(stderr, "zynqtag-planes: %s needs a value\n%s", a.c_str(), kUsage);
-                std::exit(2);
+    app->add_option("IMAGE", images, "pictures (PNG, JPEG, PGM...; anything OpenCV reads)")
+        ->required();
+    app->add_option("--out", out, "directory for the pictures (created when missing)")
+        ->type_name("DIR");
+    app->add_option("--sigma", sigma, "blur sigma in pixels")
+        ->type_name("S")
+        ->check(zt::tools::range(0, 2));
+    app->add_option("--impl", impl, "CPU implementation")
+        ->type_name("NAME")
+        ->check(zt::tools::one_of({"optimized", "reference"}));
+    app->add_flag("--raw", raw,
+                  "also write NAME.{blur,mag,theta}.raw (u8 / u16 little endian, lines packed "
+                  "without padding), byte for byte the driver's CAPTURE buffers");
+    app->add_option("--gray-raw", gray_raw,
+                    "read each IMAGE as raw 8-bit gray of that size instead of a picture")
+        ->type_name("WxH")
+        ->check(CLI::Validator(
+            [](std::string& v) -> std::string {
+                return parse_size(v).w ? "" : "expected WxH (e.g. 640x480), got '" + v + "'";
+            },
+            ""));
+    return zt::tools::run(*app, argc, argv, [&] {
+        zt::tools::make_dirs(out);
+        int failed = 0;
+        for (const auto& path : images) {
+            try {
+                run(path, out, sigma, impl == "reference", raw, gray_raw);
+            } catch (const std::exception& e) {
+                std::fprintf(stderr, "zynqtag-planes: %s\n", e.what());
+                ++failed;
             }
-            return argv[++i];
-        };
-        if (a == "--out") {
-            out = value();
-        } else if (a == "--sigma") {
-            const std::string v = value();
-            char* end = nullptr;
-            sigma = std::strtod(v.c_str(), &end);
-            if (v.empty() || *end) {
-                std::fprintf(stderr, "zynqtag-planes: --sigma '%s' is not a number\n", v.c_str());
-                return 2;
-            }
-        } else if (a == "--impl") {
-            const std::string v = value();
-            if (v != "optimized" && v != "reference") {
-                std::fprintf(stderr, "zynqtag-planes: --impl must be optimized or reference\n");
-                return 2;
-            }
-            reference = v == "reference";
-        } else if (a == "--raw") {
-            raw = true;
-        } else if (a == "--gray-raw") {
-            gray_raw = value();
-        } else if (a == "-h" || a == "--help") {
-            std::fputs(kUsage, stdout);
-            return 0;
-        } else if (!a.empty() && a[0] == '-') {
-            std::fprintf(stderr, "zynqtag-planes: unknown option %s\n%s", a.c_str(), kUsage);
-            return 2;
-        } else {
-            images.push_back(a);
         }
-    }
-    if (images.empty()) {
-        std::fputs(kUsage, stderr);
-        return 2;
-    }
-    int failed = 0;
-    for (const auto& path : images) {
-        try {
-            run(path, out, sigma, reference, raw, gray_raw);
-        } catch (const std::exception& e) {
-            std::fprintf(stderr, "zynqtag-planes: %s\n", e.what());
-            ++failed;
-        }
-    }
-    return failed ? 1 : 0;
+        return failed ? 1 : 0;
+    });
 }

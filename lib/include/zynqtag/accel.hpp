@@ -142,6 +142,10 @@ class Accelerator {
     // "v4l2 /dev/video0 (zynqtag, platform:43c00000.zynqtag)" or "cpu", and
     // for auto the reason ("auto: no zynqtag video device: using cpu").
     const std::string& description() const;
+    // The same as fields: the device node opened ("" for the CPU), and for
+    // auto on the CPU why the device was not used ("" otherwise).
+    const std::string& device() const;
+    const std::string& reason() const;
     const AccelConfig& config() const;
 
     // Synchronous: one frame, planes back.

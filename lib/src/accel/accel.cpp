@@ -292,6 +292,7 @@ std::unique_ptr<Accelerator> Accelerator::open(const AccelConfig& config) {
             if (path.empty())
                 throw DeviceError("/dev/video*", reason, ENODEV);
             b = detail::make_v4l2_backend(cfg, path);
+            b->device() = path;
             break;
         }
         case BackendKind::Auto: {
@@ -307,6 +308,7 @@ std::unique_ptr<Accelerator> Accelerator::open(const AccelConfig& config) {
                 try {
                     b = detail::make_v4l2_backend(cfg, path);
                     b->description() = "auto: " + b->description();
+                    b->device() = path;
                 } catch (const Error& e) {
                     reason = e.what();
                 }
@@ -314,6 +316,7 @@ std::unique_ptr<Accelerator> Accelerator::open(const AccelConfig& config) {
             if (!b) {
                 b = detail::make_cpu_backend(cfg);
                 b->description() = "auto: " + reason + ": using " + b->description();
+                b->reason() = reason;
             }
             break;
         }
@@ -327,6 +330,12 @@ BackendKind Accelerator::kind() const {
 }
 const std::string& Accelerator::description() const {
     return backend_->description();
+}
+const std::string& Accelerator::device() const {
+    return backend_->device();
+}
+const std::string& Accelerator::reason() const {
+    return backend_->reason();
 }
 const AccelConfig& Accelerator::config() const {
     return backend_->config();

@@ -37,6 +37,12 @@ class Backend : public std::enable_shared_from_this<Backend> {
     const AccelConfig& config() const { return cfg_; }
     const std::string& description() const { return description_; }
     std::string& description() { return description_; }
+    // The device node opened (empty for the CPU) and, for auto, why this
+    // backend was chosen over the device (empty when the device was taken).
+    std::string& device() { return device_; }
+    const std::string& device() const { return device_; }
+    std::string& reason() { return reason_; }
+    const std::string& reason() const { return reason_; }
     const AccelStats& stats() const { return stats_; }
     int queued() const { return fifo_count_; }
     int free_slots() const;
@@ -55,6 +61,7 @@ class Backend : public std::enable_shared_from_this<Backend> {
 
     AccelConfig cfg_;
     std::string description_;
+    std::string device_, reason_;
     AccelStats stats_;
 
   private:

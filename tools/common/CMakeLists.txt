@@ -1,0 +1,28 @@
+# zt_cli: the command-line conventions of every program (cli.hpp, on Debian's
+# CLI11) and their JSON output (output.hpp, on nlohmann-json). Host and armhf:
+# both libraries are header-only and architecture-independent.
+find_path(ZT_CLI11_INCLUDE CLI/CLI.hpp PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH)
+find_path(ZT_NLOHMANN_INCLUDE nlohmann/json.hpp PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH)
+if(NOT ZT_CLI11_INCLUDE OR NOT ZT_NLOHMANN_INCLUDE)
+  message(FATAL_ERROR "CLI11 or nlohmann-json not found (libcli11-dev, nlohmann-json3-dev); run scripts/setup.sh")
+endif()
+# A cross build must not see the rest of the host's /usr/include: the two
+# folders are linked into the build tree alone.
+set(zt_tools_inc ${CMAKE_BINARY_DIR}/zt-tools-include)
+file(MAKE_DIRECTORY ${zt_tools_inc})
+file(CREATE_LINK ${ZT_CLI11_INCLUDE}/CLI ${zt_tools_inc}/CLI SYMBOLIC)
+file(CREATE_LINK ${ZT_NLOHMANN_INCLUDE}/nlohmann ${zt_tools_inc}/nlohmann SYMBOLIC)
+add_library(zt_cli STATIC cli.cpp)
+target_include_directories(zt_cli SYSTEM PUBLIC ${zt_tools_inc})
+target_include_directories(zt_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(zt_cli PRIVATE ZT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(zt_cli PUBLIC zynqtag PRIVATE zt_warnings)
+
+# zt_media: pictures and videos read with one clear message per unreadable
+# file (OpenCV, so host only).
+if(NOT ZT_CROSS_ARMHF)
+  add_library(zt_media STATIC media.cpp)
+  target_include_directories(zt_media PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(zt_media SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(zt_media PUBLIC zynqtag opencv_core opencv_imgcodecs PRIVATE zt_warnings)
+endif()
