@@ -67,7 +67,8 @@ test:
 # Both README commands as a new user runs them, in a fresh Debian 12 root
 # (not part of make test; needs root and the network to the Debian mirror).
 fresh-check:
-	@scripts/fresh-check.sh
+	@mkdir -p $(BUILD)/fresh && cp scripts/fresh-check.sh $(BUILD)/fresh/fresh-check.sh && \
+	  ZT_FRESH_TOP=$(CURDIR) bash $(BUILD)/fresh/fresh-check.sh
 
 install: build
 	cmake --install $(BUILD) $(if $(PREFIX),--prefix $(PREFIX))

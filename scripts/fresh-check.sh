@@ -9,9 +9,11 @@
 # Not part of make test. Needs root and the network to the Debian mirror.
 #
 #   scripts/fresh-check.sh [--keep]     (--keep leaves the root for a look)
+# make fresh-check runs a copy of this script (bash reads a script as it runs,
+# so editing the checkout during the hour-long check would break it).
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-top=$(cd "$here/.." && pwd)
+top=${ZT_FRESH_TOP:-$(cd "$here/.." && pwd)}
 work=${ZT_FRESH_DIR:-$top/build/fresh}
 root=$work/root
 base=$work/debian12-minbase.tar
@@ -87,7 +89,7 @@ run() { # name command -> prints and records exit code and time
 	rc=$?
 	times[$name]=$(($(date +%s) - t0))
 	codes[$name]=$rc
-	tail -n 4 "$work/$name.log" | sed 's/.*\r//; s/^/    /'
+	tr '\r' '\n' <"$work/$name.log" | grep -v '^ *$' | tail -n 4 | sed 's/^/    /'
 }
 declare -A times codes
 run install-make 'apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends make'
