@@ -28,7 +28,20 @@ EdgeStage::EdgeStage(const DetectorParams& p, int bands)
       scale_(p.edge_weight_scale),
       bands_(bands),
       hist_(static_cast<size_t>(bands) * (p.edge_weight_scale + 1)),
-      strong_(static_cast<size_t>(bands)) {}
+      strong_(static_cast<size_t>(bands)) {
+    // n = d * scale < 2^kBits (d <= max_edge_cost <= 32768, scale <= 254).
+    // With l = ceil(log2 m) and shift = kBits + l, M = ceil(2^shift / m)
+    // gives floor(n / m) = (n * M) >> shift for every n < 2^kBits: M * m -
+    // 2^shift < m <= 2^l, so the error stays below 2^shift / n (Granlund and
+    // Montgomery, 1994); checked against the division for every m and d.
+    constexpr int kBits = 23;
+    const uint64_t m = static_cast<uint64_t>(std::max(1, max_edge_cost_));
+    int l = 0;
+    while ((uint64_t{1} << l) < m)
+        l++;
+    recip_shift_ = kBits + l;
+    recip_ = ((uint64_t{1} << recip_shift_) + m - 1) / m;
+}
 
 void EdgeStage::resize(size_t pixels) {
     code_.resize(pixels);
@@ -49,6 +62,8 @@ void EdgeStage::edges_band(const FrameInput& f, UfNode* nodes, int b) {
     std::fill(hb, hb + S + 1, 0u);
     const int min_mag = min_mag_;
     const int maxc = max_edge_cost_;
+    const uint64_t recip = recip_;
+    const int rshift = recip_shift_;
     const int dx[4] = {1, 0, 1, -1};
     const int dy[4] = {0, 1, 1, 1};
     uint32_t strong = 0;
@@ -76,8 +91,10 @@ void EdgeStage::edges_band(const FrameInput& f, UfNode* nodes, int b) {
                     static_cast<int16_t>(static_cast<uint16_t>(in.theta.at(nx, ny) - t[x]))));
                 if (d > maxc)
                     continue;
-                // original: (int)(thetaErr / maxEdgeCost * WEIGHT_SCALE)
-                const uint32_t cost = static_cast<uint32_t>(d * S / maxc);
+                // original: (int)(thetaErr / maxEdgeCost * WEIGHT_SCALE), i.e.
+                // d * S / maxc, by the exact reciprocal (see the constructor)
+                const uint32_t cost = static_cast<uint32_t>(
+                    (static_cast<uint64_t>(static_cast<uint32_t>(d * S)) * recip) >> rshift);
                 packed &= ~(0xFFu << (8 * k));
                 packed |= cost << (8 * k);
                 hb[cost]++;

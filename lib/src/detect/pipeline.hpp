@@ -152,6 +152,11 @@ class EdgeStage {
     int band_y0(int H, int b) const;
 
     int min_mag_, max_edge_cost_, scale_;
+    // d * scale / max_edge_cost without a division (the A9 has no divider:
+    // each was a libgcc call): (n * recip_) >> recip_shift_, exact for every
+    // n = d * scale the edges can have (edges.cpp)
+    uint64_t recip_ = 0;
+    int recip_shift_ = 0;
     int bands_;
     std::vector<uint32_t> hist_;    // per band: counting-sort histogram, then offsets
     std::vector<uint32_t> strong_;  // per band: pixels with a node
