@@ -69,17 +69,34 @@ bool refine_side(const GrayView& im, const Vec2& a, const Vec2& b, double sign, 
     double prof[kMaxProfile];
     constexpr int kMaxPts = 400;
     double pxs[kMaxPts], pys[kMaxPts], pws[kMaxPts];
+    // the profile's offsets across the side, the same for every point
+    double ox[kMaxProfile], oy[kMaxProfile];
+    for (int k = 0; k < nprof; k++) {
+        const double n = -range + k * kStep;
+        ox[k] = n * nx;
+        oy[k] = n * ny;
+    }
     int used = 0;
     for (int i = 0; i < npts; i++) {
         const double t = margin + span * (npts == 1 ? 0.5 : static_cast<double>(i) / (npts - 1));
         const double qx = a.x + ux * t, qy = a.y + uy * t;
         bool ok = true;
-        for (int k = 0; k < nprof; k++) {
-            const double n = -range + k * kStep;
-            prof[k] = sample_bilinear(im, qx + n * nx, qy + n * ny);
-            if (prof[k] < 0) {
-                ok = false;
-                break;
+        // The sample positions move monotonically along the profile (n, and
+        // each rounding step, is monotonic), so when both ends are inside the
+        // image every sample is: sample_bilinear's checks would all pass.
+        const double fx0 = qx + ox[0] - 0.5, fx1 = qx + ox[nprof - 1] - 0.5;
+        const double fy0 = qy + oy[0] - 0.5, fy1 = qy + oy[nprof - 1] - 0.5;
+        if (std::min(fx0, fx1) >= 0 && std::min(fy0, fy1) >= 0 &&
+            std::max(fx0, fx1) < im.width - 1 && std::max(fy0, fy1) < im.height - 1) {
+            for (int k = 0; k < nprof; k++)
+                prof[k] = bilinear_inside(im, (qx + ox[k]) - 0.5, (qy + oy[k]) - 0.5);
+        } else {
+            for (int k = 0; k < nprof; k++) {
+                prof[k] = sample_bilinear(im, qx + ox[k], qy + oy[k]);
+                if (prof[k] < 0) {
+                    ok = false;
+                    break;
+                }
             }
         }
         if (!ok)

@@ -69,6 +69,18 @@ inline Vec2 project(const double H[9], double x, double y) {
 
 // Bilinear value at image point (px, py), -1 outside (apriltag 3's
 // value_for_pixel).
+// The interpolation itself, at fx = px - 0.5, fy = py - 0.5 (pixel centres
+// at integers) inside the image: fx, fy >= 0, floor(fx) + 1 < width,
+// floor(fy) + 1 < height.
+inline double bilinear_inside(const GrayView& im, double fx, double fy) {
+    const int x1 = static_cast<int>(fx), y1 = static_cast<int>(fy);
+    const double ax = fx - x1, ay = fy - y1;
+    const uint8_t* r0 = im.row(y1);
+    const uint8_t* r1 = im.row(y1 + 1);
+    return (r0[x1] * (1 - ax) + r0[x1 + 1] * ax) * (1 - ay) +
+           (r1[x1] * (1 - ax) + r1[x1 + 1] * ax) * ay;
+}
+
 inline double sample_bilinear(const GrayView& im, double px, double py) {
     const double fx = px - 0.5, fy = py - 0.5;
     if (!(fx >= 0) || !(fy >= 0))
@@ -76,11 +88,7 @@ inline double sample_bilinear(const GrayView& im, double px, double py) {
     const int x1 = static_cast<int>(fx), y1 = static_cast<int>(fy);
     if (x1 + 1 >= im.width || y1 + 1 >= im.height)
         return -1;
-    const double ax = fx - x1, ay = fy - y1;
-    const uint8_t* r0 = im.row(y1);
-    const uint8_t* r1 = im.row(y1 + 1);
-    return (r0[x1] * (1 - ax) + r0[x1 + 1] * ax) * (1 - ay) +
-           (r1[x1] * (1 - ax) + r1[x1 + 1] * ax) * ay;
+    return bilinear_inside(im, fx, fy);
 }
 
 // Moves each side of the quad c[4] (counter-clockwise on the image) onto the
