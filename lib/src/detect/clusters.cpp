@@ -41,9 +41,13 @@ void ClusterStage::merge(const FrameInput& f, const EdgeList& el) {
     const int W = f.W;
     const int64_t kt = theta_thresh_, km = mag_thresh_;
     const int64_t off[4] = {1, W, W + 1, W - 1};
-    for (uint32_t e = 0; e < el.count; e++) {
-        const uint32_t a = el.edge[e] >> 2;
-        const uint32_t b = static_cast<uint32_t>(a + off[el.edge[e] & 3]);
+    // locals: the node stores below could alias el's fields, which the
+    // compiler would otherwise reload every edge
+    const uint32_t* const edge = el.edge;
+    const uint32_t count = el.count;
+    for (uint32_t e = 0; e < count; e++) {
+        const uint32_t a = edge[e] >> 2;
+        const uint32_t b = static_cast<uint32_t>(a + off[edge[e] & 3]);
         uint32_t ra = find_root(nd, a), rb = find_root(nd, b);
         if (ra == rb)
             continue;

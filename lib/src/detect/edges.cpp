@@ -111,18 +111,24 @@ void EdgeStage::scatter_band(const FrameInput& f, int b) {
     const int S = scale_;
     const int W = f.W;
     uint32_t* pos = &hist_[static_cast<size_t>(b) * (S + 1)];  // now offsets
+    // local pointers: through the members, every store made the compiler
+    // reload edges_'s pointer (a third of the loop's instructions on armhf)
+    uint32_t* const out = edges_.data();
+    const uint32_t* const code = code_.data();
     for (int y = band_y0(f.H, b); y < band_y0(f.H, b + 1); y++) {
-        const uint32_t* c = &code_[static_cast<size_t>(y) * W];
+        const uint32_t* c = &code[static_cast<size_t>(y) * W];
         for (int x = 0; x < W; x++) {
             const uint32_t packed = c[x];
-            if (packed == kNone)
+            // most pixels have no edge: without the hint GCC computes the four
+            // buckets before this test, for every pixel (armhf: twice the work)
+            if (__builtin_expect(packed == kNone, 1))
                 continue;
             const uint32_t idx = static_cast<uint32_t>(y) * W + x;
             for (int k = 0; k < 4; k++) {
                 const uint32_t cost = (packed >> (8 * k)) & 0xFFu;
                 if (cost == 0xFFu)
                     continue;
-                edges_[pos[cost]++] = idx * 4 + k;
+                out[pos[cost]++] = idx * 4 + k;
             }
         }
     }
