@@ -1,7 +1,7 @@
 // zt-a9-frames: the frame loop the A9 cost model measures (tools/a9/model.py,
 // docs/a9-model.md). Runs libzynqtag's detector and pose on 8-bit PGM frames
 // the way the board would: with the CPU making the planes (--mode cpu) or on
-// planes made elsewhere (--mode fpga: made here before the frame's marks, and
+// planes made elsewhere (--mode fpga: made here before the frames' marks, and
 // declared as memory a device writes). Around each frame it makes the a9prof
 // plugin's marker calls (tools/a9/a9mark.h); natively, or on a real kernel,
 // those calls fail with ENOSYS and change nothing.
@@ -96,8 +96,10 @@ struct Stream {
     }
 
     void run(const std::vector<Frame>& frames, const Options& o) {
-        // one unmeasured frame first: the detector sizes its buffers
-        det->detect(frames[static_cast<size_t>(first) % frames.size()].gray.view());
+        // every frame once, unmeasured: the detector sizes its buffers for the
+        // busiest (as a camera stream's steady state; detect() then allocates nothing)
+        for (size_t i = static_cast<size_t>(first); i < frames.size(); i += step)
+            det->detect(frames[i].gray.view());
         for (size_t i = static_cast<size_t>(first); i < frames.size(); i += step) {
             const Frame& f = frames[i];
             const zt::GrayView g = f.gray.view();
