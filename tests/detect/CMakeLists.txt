@@ -38,3 +38,15 @@ add_executable(zt-test-detect-real test_real.cpp)
 target_link_libraries(zt-test-detect-real PRIVATE zynqtag zt_image_sets zt_apriltag_ref zt_warnings
   GTest::gtest_main)
 gtest_discover_tests(zt-test-detect-real DISCOVERY_TIMEOUT 60 PROPERTIES LABELS detect TIMEOUT 600)
+
+# false accepts on the negative set (photos and textures from Debian packages,
+# fetched into the build folder's negatives/ by the fixture below)
+add_test(NAME detect.fetch_negatives
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/fetch_negatives.sh ${CMAKE_BINARY_DIR}/negatives)
+set_tests_properties(detect.fetch_negatives PROPERTIES FIXTURES_SETUP negatives LABELS detect
+  TIMEOUT 600)
+add_executable(zt-test-detect-negatives test_negatives.cpp)
+target_link_libraries(zt-test-detect-negatives PRIVATE zynqtag zt_image_sets zt_warnings
+  GTest::gtest_main)
+gtest_discover_tests(zt-test-detect-negatives DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS detect TIMEOUT 600 FIXTURES_REQUIRED negatives)

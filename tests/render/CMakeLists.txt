@@ -2,7 +2,8 @@
 if(ZT_CROSS_ARMHF)
   return()
 endif()
-add_executable(test_render test_render_truth.cpp test_render_exact.cpp test_render_effects.cpp)
+add_executable(test_render test_render_truth.cpp test_render_exact.cpp test_render_effects.cpp
+  test_render_camera.cpp)
 target_link_libraries(test_render PRIVATE zt_apriltag_ref opencv_calib3d GTest::gtest_main
   zt_warnings)
 include(GoogleTest)

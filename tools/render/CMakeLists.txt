@@ -21,10 +21,11 @@ target_link_libraries(zt_apriltag_ref PUBLIC zt_render PRIVATE opencv_core openc
 # zt_image_sets: the real frames of ../shared/real and the degraded rendered
 # sets, with the matching rules, for `zynqtag-bench real` and tests/detect.
 add_library(zt_image_sets STATIC image_sets.cpp)
-target_link_libraries(zt_image_sets PUBLIC zt_render PRIVATE opencv_core opencv_imgcodecs
-  zt_warnings)
+target_link_libraries(zt_image_sets PUBLIC zt_render PRIVATE opencv_core opencv_imgproc
+  opencv_imgcodecs zt_warnings)
 target_compile_definitions(zt_image_sets PRIVATE
-  ZT_REAL_DIR="${PROJECT_SOURCE_DIR}/../shared/real")
+  ZT_REAL_DIR="${PROJECT_SOURCE_DIR}/../shared/real"
+  ZT_NEGATIVES_DIR="${CMAKE_BINARY_DIR}/negatives")
 
 add_library(zt_pose_eval STATIC pose_eval.cpp)
 target_link_libraries(zt_pose_eval PUBLIC zt_apriltag_ref zynqtag

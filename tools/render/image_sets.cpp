@@ -8,22 +8,32 @@
 
 #include "zynqtag/error.hpp"
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
 #ifndef ZT_REAL_DIR
 #define ZT_REAL_DIR "../shared/real"
+#endif
+#ifndef ZT_NEGATIVES_DIR
+#define ZT_NEGATIVES_DIR "negatives"
 #endif
 
 namespace zt::sets {
 namespace fs = std::filesystem;
 namespace {
 
-Image<uint8_t> read_gray(const std::string& path) {
-    const cv::Mat m = cv::imread(path, cv::IMREAD_GRAYSCALE);
-    if (m.empty())
-        throw IoError(path + ": cannot read image");
+Image<uint8_t> to_image(const cv::Mat& m) {
     Image<uint8_t> img(m.cols, m.rows);
     for (int y = 0; y < m.rows; ++y)
         std::copy_n(m.ptr<uint8_t>(y), m.cols, img.view().row(y));
     return img;
+}
+
+Image<uint8_t> read_gray(const std::string& path) {
+    const cv::Mat m = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    if (m.empty())
+        throw IoError(path + ": cannot read image");
+    return to_image(m);
 }
 
 bool is_image(const fs::path& p) {
@@ -268,6 +278,46 @@ ImageSet load_files(const std::string& path, const std::string& family, const st
         paths.push_back(path);
     }
     return real(path, family, "files", ids.empty() ? "*" : ids, paths);
+}
+
+std::string default_negatives_dir() {
+    return ZT_NEGATIVES_DIR;
+}
+
+ImageSet load_negatives(const std::string& dir) {
+    ImageSet s;
+    s.name = "negatives";
+    s.family = "";
+    s.any_id = false;  // every detection is false
+    std::vector<std::string> paths;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+        if (is_image(e.path()))
+            paths.push_back(e.path().string());
+    if (ec || paths.empty())
+        throw IoError(dir + ": no negative images (run tests/detect/fetch_negatives.sh " + dir +
+                      ")");
+    std::sort(paths.begin(), paths.end());
+    for (const std::string& p : paths) {
+        cv::Mat m = cv::imread(p, cv::IMREAD_GRAYSCALE);
+        if (m.empty())
+            throw IoError(p + ": cannot read image");
+        const int big = std::max(m.cols, m.rows);
+        if (big > 2048)
+            cv::resize(m, m, cv::Size(), 2048.0 / big, 2048.0 / big, cv::INTER_AREA);
+        const std::string n = fs::path(p).filename().string();
+        s.frames.push_back({n, to_image(m), {}});
+        cv::Mat t;
+        cv::rotate(m, t, cv::ROTATE_90_CLOCKWISE);
+        s.frames.push_back({n + " turned", to_image(t), {}});
+        if (std::min(m.cols, m.rows) >= 64) {
+            cv::resize(m, t, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+            s.frames.push_back({n + " half", to_image(t), {}});
+        }
+    }
+    s.what = std::to_string(paths.size()) + " photos and textures from Debian packages, " +
+             std::to_string(s.frames.size()) + " frames with the variants";
+    return s;
 }
 
 Tag tag_of(int id, const double (*c)[2], const double* center) {

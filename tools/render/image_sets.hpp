@@ -58,6 +58,15 @@ ImageSet load_set(const std::string& name, const std::string& real_dir);
 // from a list such as "1-16" or "0-6,24-30" (empty: any id).
 ImageSet load_files(const std::string& path, const std::string& family, const std::string& ids);
 
+// The negative set: real photos and textures without tags, fetched from Debian
+// packages by tests/detect/fetch_negatives.sh into default_negatives_dir()
+// (the build folder's negatives/). Every image in gray, at most 2048 px a side
+// (larger ones scaled down), and two variants of each (turned a quarter, and
+// half size), so the textures meet the detector at more scales and angles.
+// Throws IoError when the folder is missing or empty.
+std::string default_negatives_dir();
+ImageSet load_negatives(const std::string& dir);
+
 // A detection reduced to what the comparison needs.
 struct Tag {
     int id = 0;
