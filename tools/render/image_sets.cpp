@@ -267,6 +267,8 @@ ImageSet load_set(const std::string& name, const std::string& dir) {
 
 ImageSet load_files(const std::string& path, const std::string& family, const std::string& ids) {
     std::vector<std::string> paths;
+    if (!fs::exists(path))
+        throw InvalidArgument("'" + path + "' is neither an image set nor a file or folder");
     if (fs::is_directory(path)) {
         for (const auto& e : fs::directory_iterator(path))
             if (is_image(e.path()))
@@ -310,6 +312,8 @@ ImageSet load_negatives(const std::string& dir) {
         cv::Mat t;
         cv::rotate(m, t, cv::ROTATE_90_CLOCKWISE);
         s.frames.push_back({n + " turned", to_image(t), {}});
+        t = 255 - m;
+        s.frames.push_back({n + " inverted", to_image(t), {}});
         if (std::min(m.cols, m.rows) >= 64) {
             cv::resize(m, t, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
             s.frames.push_back({n + " half", to_image(t), {}});

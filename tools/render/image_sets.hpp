@@ -61,8 +61,9 @@ ImageSet load_files(const std::string& path, const std::string& family, const st
 // The negative set: real photos and textures without tags, fetched from Debian
 // packages by tests/detect/fetch_negatives.sh into default_negatives_dir()
 // (the build folder's negatives/). Every image in gray, at most 2048 px a side
-// (larger ones scaled down), and two variants of each (turned a quarter, and
-// half size), so the textures meet the detector at more scales and angles.
+// (larger ones scaled down), and three variants of each (turned a quarter,
+// inverted, half size), so the textures meet the detector at more angles,
+// polarities and scales.
 // Throws IoError when the folder is missing or empty.
 std::string default_negatives_dir();
 ImageSet load_negatives(const std::string& dir);
