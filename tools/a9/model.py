@@ -292,12 +292,22 @@ def split(c, dma):
 
 
 def stage_ms(per_vcpu, dma):
-    """Modelled ms of a stage: the slowest vCPU's (the pool waits for all)."""
+    """Modelled ms of a stage. A stage the worker pool ran on both cores (the
+    second thread did at least 5 % of its instructions) takes half the
+    stage's work: the pool's tasks are small and the A9's two cores equally
+    fast, while which thread took how many tasks under emulation is the host's
+    scheduling (the measured split is reported apart). A serial stage takes
+    the main thread's work."""
     if not per_vcpu:
         return 0.0, 0.0
     sp = {v: split(c, dma) for v, c in per_vcpu.items()}
-    crit = max(sp, key=lambda v: sum(sp[v]))
-    return ms(sp[crit][0]), ms(sp[crit][1])
+    tot = sum(c["insns"] for c in per_vcpu.values())
+    off = sum(c["insns"] for v, c in per_vcpu.items() if v != 0)
+    if len(sp) > 1 and off >= 0.05 * tot:
+        n = len(sp)
+        return ms(sum(a for a, _ in sp.values()) / n), ms(sum(b for _, b in sp.values()) / n)
+    w, r = sp.get(0, (0.0, 0.0))
+    return ms(w), ms(r)
 
 
 def frame_table(fr, dma, invalidate_lines=0):
