@@ -14,7 +14,7 @@ out=${1:?usage: dtbs-check.sh OUT LINUX}
 linux=${2:?usage: dtbs-check.sh OUT LINUX}
 schema=$out/processed-schema.json
 check=$here/dt-check.sh
-node=/axi/zynqtag@43c00000 # where the overlays put the core on mainline's zynq-7000.dtsi
+node=/fpga-full/zynqtag@43c00000 # the overlays put the core under the FPGA region
 pass=0 fail=0
 ok() { echo "dtbs-check: ok   $*"; pass=$((pass + 1)); }
 bad() { echo "dtbs-check: FAIL $*" >&2; fail=$((fail + 1)); }

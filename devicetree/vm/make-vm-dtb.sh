@@ -2,13 +2,23 @@
 # Adds the zynqtag model's node to a QEMU virt machine's device tree, for the
 # VM bench (tests/vm/, issue 4).
 #
-#   devicetree/vm/make-vm-dtb.sh [--spi N] [--addr HEX] BASE.dtb OUT.dtb
+#   devicetree/vm/make-vm-dtb.sh [--spi N] [--addr HEX] [--compatible STR]
+#                                [--reset-gpio LINE] [--clock-hz HZ] BASE.dtb OUT.dtb
 #
 # BASE.dtb: the tree QEMU dumps, e.g.
 #   qemu-system-arm -M virt,dumpdtb=BASE.dtb -cpu cortex-a15 -m 512
-# OUT.dtb: BASE plus /zynqtag@<addr>, compatible "zynqtag,model", written
+# OUT.dtb: BASE plus /zynqtag@<addr>, compatible "zynqtag,model" (or STR:
+# "zynqtag,fpga-core-1.0" for the bench's model-backed core node), written
 # from the same node source as the board overlays (include/zynqtag-core.dtsi);
 # boot with qemu-system-arm ... -dtb OUT.dtb (same -M/-cpu/-m/-smp as the dump).
+# BASE may already hold zynqtag nodes at other addresses (run the script
+# once per node).
+#   --reset-gpio LINE  reset-gpios = line LINE (0..2) of virt's PL061, active
+#                      low (line 3 is the power key)
+#   --clock-hz HZ      ap_clk from a fixed-clock node of HZ added to the tree,
+#                      with assigned-clocks/assigned-clock-rates = HZ (what
+#                      the board overlays set for FCLK0); default: virt's
+#                      apb-pclk and no assigned rate
 #
 # The virt tree has no labels, so the GIC is the root's interrupt-parent and
 # the clock is the root's fixed-clock (apb-pclk); their phandles are read
@@ -25,15 +35,21 @@ prog=make-vm-dtb.sh
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 die() { echo "$prog: $*" >&2; exit 1; }
-usage() { echo "usage: $prog [--spi N] [--addr HEX] BASE.dtb OUT.dtb" >&2; exit 2; }
+usage() { echo "usage: $prog [--spi N] [--addr HEX] [--compatible STR] [--reset-gpio LINE] [--clock-hz HZ] BASE.dtb OUT.dtb" >&2; exit 2; }
 
 spi=200
 addr=0x0b000000
 size=0x10000
+compat=zynqtag,model
+rgpio=
+clk_hz=
 while [ $# -gt 0 ]; do
 	case $1 in
 	--spi) [ $# -ge 2 ] || usage; spi=$2; shift 2 ;;
 	--addr) [ $# -ge 2 ] || usage; addr=$2; shift 2 ;;
+	--compatible) [ $# -ge 2 ] || usage; compat=$2; shift 2 ;;
+	--reset-gpio) [ $# -ge 2 ] || usage; rgpio=$2; shift 2 ;;
+	--clock-hz) [ $# -ge 2 ] || usage; clk_hz=$2; shift 2 ;;
 	-h | --help) usage ;;
 	--) shift; break ;;
 	-*) echo "$prog: unknown option $1" >&2; usage ;;
@@ -49,13 +65,16 @@ done
 [[ $spi =~ ^[0-9]+$ ]] || die "--spi wants a decimal SPI number, got '$spi'"
 [[ $addr =~ ^0x[0-9a-fA-F]+$ ]] || die "--addr wants a hex address (0x...), got '$addr'"
 (( addr % 0x10000 == 0 )) || die "--addr $addr is not 64 KiB aligned"
+case $compat in zynqtag,model | zynqtag,fpga-core-1.0) ;; *) die "--compatible wants zynqtag,model or zynqtag,fpga-core-1.0, got '$compat'" ;; esac
+[ -z "$rgpio" ] || [[ $rgpio =~ ^[0-2]$ ]] || die "--reset-gpio wants a PL061 line 0..2, got '$rgpio'"
+[ -z "$clk_hz" ] || [[ $clk_hz =~ ^[1-9][0-9]*$ ]] || die "--clock-hz wants a rate in Hz, got '$clk_hz'"
 [ -f "$base" ] || die "no such file: $base"
 fdtget "$base" / compatible >/dev/null 2>&1 ||
 	die "$base is not a flattened device tree (dump one with qemu-system-arm -M virt,dumpdtb=FILE)"
 fdtget "$base" / compatible | grep -qw 'linux,dummy-virt' ||
 	die "$base is not a QEMU virt machine's tree (root compatible: $(fdtget "$base" / compatible))"
-if fdtget -l "$base" / | grep -q '^zynqtag@'; then
-	die "$base already has a zynqtag node"
+if fdtget -l "$base" / | grep -qx "zynqtag@$(printf '%x' "$addr")"; then
+	die "$base already has a zynqtag node at $addr"
 fi
 
 # pixel.h's frame limits: the same values the board overlays get.
@@ -91,6 +110,17 @@ for n in $children; do
 	[ "$n" = apb-pclk ] && break
 done
 [ -n "$clk" ] || die "$base: no fixed-clock with a phandle under / to give the model"
+
+# The reset line: virt's PL061 (gpio-keys uses its line 3).
+gpio_ph=
+if [ -n "$rgpio" ]; then
+	for n in $children; do
+		fdtget "$base" "/$n" compatible 2>/dev/null | grep -qw 'arm,pl061' || continue
+		gpio_ph=$(get "/$n" phandle) || continue
+		break
+	done
+	[ -n "$gpio_ph" ] || die "$base: no PL061 with a phandle for --reset-gpio"
+fi
 
 # SPIs in use. Every interrupts property of the tree (virt's devices all sit
 # on the GIC; type 0 = SPI) and the GIC specifiers of interrupt-maps.
@@ -164,20 +194,36 @@ cells() { # value, ncells -> "0x0 0x0b000000"
 }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-printf '/ {\n#include "zynqtag-core.dtsi"\n};\n' >"$tmp/node.dtsi"
+unit=$(printf '%x' $addr)
+extra=()
+clocks="0x$clk_ph"
+{
+	echo '/ {'
+	if [ -n "$clk_hz" ]; then
+		# FCLK0's stand-in: a fixed clock at the rate the bitstream is built for
+		printf '\tzt_fclk_%s: zynqtag-fclk-%s {\n\t\tcompatible = "fixed-clock";\n' "$unit" "$unit"
+		printf '\t\t#clock-cells = <0>;\n\t\tclock-frequency = <%s>;\n\t};\n' "$clk_hz"
+		clocks="&zt_fclk_$unit"
+		extra+=(-DZT_CLOCK_RATE="$clk_hz")
+	fi
+	echo '#include "zynqtag-core.dtsi"'
+	echo '};'
+} >"$tmp/node.dtsi"
+[ -z "$rgpio" ] || extra+=(-DZT_RESET_GPIOS="0x$gpio_ph $rgpio GPIO_ACTIVE_LOW")
 cpp -nostdinc -undef -D__DTS__ -x assembler-with-cpp -P -I "$root/devicetree/include" \
 	-DZT_MAX_WIDTH="$max_w" -DZT_MAX_HEIGHT="$max_h" \
-	-DZT_COMPATIBLE='"zynqtag,model"' \
-	-DZT_UNIT="$(printf '%x' $addr)" \
+	-DZT_COMPATIBLE="\"$compat\"" \
+	-DZT_UNIT="$unit" \
 	-DZT_REG="$(cells $addr $acells) $(cells $size $scells)" \
 	-DZT_INTERRUPT_PARENT="0x$gic_ph" \
 	-DZT_INTERRUPTS="GIC_SPI $spi IRQ_TYPE_LEVEL_HIGH" \
-	-DZT_CLOCKS="0x$clk_ph" \
+	-DZT_CLOCKS="$clocks" "${extra[@]}" \
 	"$tmp/node.dtsi" >"$tmp/node.dts" || die "cpp failed on the node source"
 { echo "$dts"; cat "$tmp/node.dts"; } >"$tmp/out.dts"
 dtc -q -I dts -O dtb -o "$tmp/out.dtb" "$tmp/out.dts" || die "dtc failed to build the tree"
-node=/zynqtag@$(printf '%x' $addr)
-[ "$(fdtget "$tmp/out.dtb" $node compatible)" = zynqtag,model ] || die "the node did not land in $out"
+node=/zynqtag@$unit
+[ "$(fdtget "$tmp/out.dtb" $node compatible)" = "$compat" ] || die "the node did not land in $out"
 mv "$tmp/out.dtb" "$out"
-echo "$prog: $out: $node compatible zynqtag,model reg $(hex $addr)+$(hex $size)" \
-	"interrupts <GIC_SPI $spi LEVEL_HIGH> on $gic (phandle 0x$gic_ph), clock $clk (phandle 0x$clk_ph)"
+echo "$prog: $out: $node compatible $compat reg $(hex $addr)+$(hex $size)" \
+	"interrupts <GIC_SPI $spi LEVEL_HIGH> on $gic (phandle 0x$gic_ph)," \
+	"clock $([ -n "$clk_hz" ] && echo "fixed $clk_hz Hz" || echo "$clk (phandle 0x$clk_ph)")${rgpio:+, reset-gpios PL061 line $rgpio}"

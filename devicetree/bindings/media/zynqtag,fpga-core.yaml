@@ -15,8 +15,14 @@ description: |
   AXI4 master and writes the blurred image, the gradient magnitude plane and
   the gradient theta plane back in one pass. Software programs it through an
   AXI4-Lite register block (ap_ctrl_hs handshake, the map in the project's
-  include/zynqtag/regs.h, 0x80 bytes) and learns of completion by one
-  level-high interrupt (ap_done). Linux drives it as a V4L2 mem2mem device.
+  include/zynqtag/regs.h, 0x88 bytes, with read-only IDENT and VERSION
+  registers) and learns of completion by one level-high interrupt
+  (ap_done). Linux drives it as a V4L2 mem2mem device.
+
+  The core's node belongs under the FPGA region that programs its
+  bitstream (fpga-region binding): a register access before the PL is
+  programmed hangs the bus, and the region creates its children only after
+  programming.
 
   On a Snickerdoodle the core's control port sits on M_AXI_GP0 at 0x43c00000,
   its masters on S_AXI_HP0 (not cache coherent, so no dma-coherent), its
@@ -53,12 +59,26 @@ properties:
     items:
       - const: ap_clk
 
+  assigned-clocks:
+    maxItems: 1
+    description: ap_clk again, so that assigned-clock-rates sets it.
+
+  assigned-clock-rates:
+    maxItems: 1
+    description: |
+      The rate of ap_clk, in Hz, the bitstream was built (timing-closed)
+      for; FCLK0 is set to it before the driver probes, and the driver
+      refuses an ap_clk faster than it. Required for the core.
+
   reset-gpios:
     maxItems: 1
-    description:
-      Optional GPIO wired to the core's active-low ap_rst_n (typically an
-      EMIO GPIO); asserted holds the core in reset. Without it the driver
-      resets the core only by the handshake.
+    description: |
+      GPIO wired to the core's active-low ap_rst_n (an EMIO GPIO into the
+      proc_sys_reset of the block design); asserted holds the core in
+      reset. Required for the core, because the HLS block has no soft reset: a
+      core that hangs or finishes after the driver's timeout can only be
+      brought back by this pin (without it the driver disables the device
+      at the first such timeout). Optional for the model.
 
   zynqtag,max-width:
     $ref: /schemas/types.yaml#/definitions/uint32
@@ -92,6 +112,18 @@ required:
   - clocks
   - clock-names
 
+allOf:
+  - if:
+      properties:
+        compatible:
+          contains:
+            const: zynqtag,fpga-core-1.0
+    then:
+      required:
+        - reset-gpios
+        - assigned-clocks
+        - assigned-clock-rates
+
 additionalProperties: false
 
 examples:
@@ -105,6 +137,8 @@ examples:
         interrupts = <GIC_SPI 29 IRQ_TYPE_LEVEL_HIGH>;
         clocks = <&clkc 15>;
         clock-names = "ap_clk";
+        assigned-clocks = <&clkc 15>;
+        assigned-clock-rates = <100000000>;
         reset-gpios = <&gpio0 54 GPIO_ACTIVE_LOW>;
         zynqtag,max-width = <2048>;
         zynqtag,max-height = <2048>;
