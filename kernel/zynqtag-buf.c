@@ -4,11 +4,20 @@
  *
  * Buffers come from videobuf2-dma-contig: MMAP (allocated physically
  * contiguous for the core's AXI master), DMABUF import (only contiguous
- * buffers map; others fail at QBUF) and EXPBUF export. Cache maintenance
- * for the non-coherent HP port is the DMA API's: the device has no
- * dma-coherent property, so dma-contig's MMAP buffers are mapped
- * uncached/write-combined for the CPU, and imported DMABUFs are synced by
- * their exporter when vb2 maps them for each job.
+ * buffers map; others fail at QBUF) and EXPBUF export.
+ *
+ * Cache maintenance for the non-coherent HP port is done by the DMA API
+ * inside vb2-dma-contig, never by this driver: the node has no
+ * dma-coherent property, so by default MMAP buffers are coherent
+ * allocations, mapped uncached (write-combined) for the CPU, and imported
+ * DMABUFs are synced by dma_buf_map_attachment for each job. A CPU that
+ * reads the planes a lot (the detector reads up to 16 MB per frame) can
+ * ask for cached MMAP buffers instead: allow_cache_hints lets REQBUFS and
+ * CREATE_BUFS take V4L2_MEMORY_FLAG_NON_COHERENT, and vb2-dma-contig then
+ * allocates non-coherent memory and syncs it around every QBUF/DQBUF
+ * (clean for the device before, invalidate for the CPU after), unless
+ * the buffer is queued with V4L2_BUF_FLAG_NO_CACHE_CLEAN or
+ * V4L2_BUF_FLAG_NO_CACHE_INVALIDATE.
  */
 
 #include <linux/pm_runtime.h>
@@ -111,7 +120,8 @@ static void zt_buf_return_all(struct zt_ctx *ctx, struct vb2_queue *vq,
 
 /*
  * Each streaming queue holds a runtime-PM reference, so the core's clock
- * runs while any context streams. Called with zt->mutex held.
+ * is enabled while any context streams. Called with the context's
+ * vb_mutex held; takes pm_lock. A dead core streams no more (-EIO).
  */
 static int zt_buf_start_streaming(struct vb2_queue *vq, unsigned int count)
 {
@@ -120,13 +130,17 @@ static int zt_buf_start_streaming(struct vb2_queue *vq, unsigned int count)
 	int ret;
 
 	zt_q_data(ctx, vq->type)->sequence = 0;
+	mutex_lock(&zt->pm_lock);
 	if (zt->unbound) {
 		ret = -ENODEV;
+	} else if (READ_ONCE(zt->dead)) {
+		ret = -EIO;
 	} else {
 		ret = pm_runtime_resume_and_get(zt->dev);
 		if (!ret)
 			zt->pm_users++;
 	}
+	mutex_unlock(&zt->pm_lock);
 	if (ret)
 		zt_buf_return_all(ctx, vq, VB2_BUF_STATE_QUEUED);
 	return ret;
@@ -142,12 +156,14 @@ static void zt_buf_stop_streaming(struct vb2_queue *vq)
 	struct zt_dev *zt = ctx->zt;
 
 	zt_buf_return_all(ctx, vq, VB2_BUF_STATE_ERROR);
+	mutex_lock(&zt->pm_lock);
 	/* after an unbind, remove() has dropped every reference already */
 	if (!zt->unbound && zt->pm_users) {
 		zt->pm_users--;
 		pm_runtime_mark_last_busy(zt->dev);
 		pm_runtime_put_autosuspend(zt->dev);
 	}
+	mutex_unlock(&zt->pm_lock);
 }
 
 static const struct vb2_ops zt_buf_qops = {
@@ -174,7 +190,9 @@ static int zt_buf_init_one(struct zt_ctx *ctx, struct vb2_queue *vq,
 	vq->mem_ops = &vb2_dma_contig_memops;
 	/* OUTPUT timestamps are copied to CAPTURE by buf_copy_metadata */
 	vq->timestamp_flags = V4L2_BUF_FLAG_TIMESTAMP_COPY;
-	vq->lock = &ctx->zt->mutex;
+	/* V4L2_MEMORY_FLAG_NON_COHERENT and the NO_CACHE_* buffer flags */
+	vq->allow_cache_hints = 1;
+	vq->lock = &ctx->vb_mutex;
 	vq->dev = ctx->zt->dev;
 	return vb2_queue_init(vq);
 }

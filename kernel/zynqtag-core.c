@@ -15,13 +15,27 @@
  * between all open contexts.
  *
  * Completion is by interrupt (ap_done). A watchdog ends a job the core
- * never finishes: it resets the core, returns the job's buffers as errors
- * and the device keeps working. Interrupts with no status are counted and
- * ignored. Runtime PM gates ap_clk while no queue streams.
+ * never finishes: it pulses the core's reset line, waits for the core to
+ * be idle, returns the job's buffers as errors and the device keeps
+ * working. A core still busy after that (no reset line, or a reset that
+ * did not take) may still be reading and writing those buffers, and with
+ * ap_ctrl_hs its late ap_done would complete the next job: the device is
+ * then marked dead (every queue errored, STREAMON fails with -EIO) until
+ * it is rebound. A job is only started on an idle core. Interrupts with
+ * no status are counted and ignored.
+ *
+ * Runtime PM drops the driver's enable of ap_clk while no queue streams.
+ * Whether that stops the clock is the clock controller's business (Zynq's
+ * FCLKs have no hardware gate, so FCLK0 keeps running); the driver makes
+ * no register access without its own enable, and the MMIO regmap enables
+ * the clock around each access anyway.
  *
  * Two compatibles: "zynqtag,fpga-core-1.0" is the core behind MMIO,
  * "zynqtag,model" is the register-level model in zynqtag-model.c behind a
  * regmap, so that everything above the register accesses is the same.
+ * For the QEMU bench, bench_model=1 backs the core compatible with the
+ * model too, so the core's own probe checks, reset rule and watchdog
+ * budget run there.
  */
 
 #include <linux/clk.h>
@@ -31,6 +45,7 @@
 #include <linux/interrupt.h>
 #include <linux/module.h>
 #include <linux/mod_devicetable.h>
+#include <linux/of.h>
 #include <linux/platform_device.h>
 #include <linux/pm_runtime.h>
 #include <linux/property.h>
@@ -47,6 +62,19 @@ module_param(watchdog_ms, uint, 0644);
 MODULE_PARM_DESC(watchdog_ms,
 		 "job timeout in milliseconds, 0 = from the frame size (default)");
 
+static bool bench_model;
+module_param(bench_model, bool, 0444);
+MODULE_PARM_DESC(bench_model,
+		 "QEMU bench only: back zynqtag,fpga-core-1.0 nodes with the register model instead of MMIO");
+
+#if !IS_ENABLED(CONFIG_PM)
+/*
+ * Without runtime PM nothing would ever resume the device: probe enables
+ * the clock and the interrupt itself (zt_power_on) and remove turns them
+ * off. Not tested: every kernel the bench runs has CONFIG_PM.
+ */
+#endif
+
 /* Runtime-PM autosuspend delay: keeps the clock on between close bursts. */
 #define ZT_AUTOSUSPEND_MS	100
 
@@ -55,14 +83,21 @@ MODULE_PARM_DESC(watchdog_ms,
 #define ZT_DEFAULT_HEIGHT	240
 
 /*
- * Watchdog budgets. The core moves one pixel per ap_clk cycle; at the
- * slowest FCLK0 of 50 MHz a 2048x2048 frame takes 84 ms. The model computes
- * on a CPU emulated by QEMU, which is far slower and shared.
+ * Watchdog budgets. The core moves one pixel per ap_clk cycle, so a frame
+ * takes width * height cycles plus the pipeline fill; four times that at
+ * the clock's measured rate covers HP-port stalls (the writes use 62.5%
+ * of the port's peak, docs/hls.md) with room. The 200 ms base covers the
+ * interrupt and work-queue latency of a loaded PS: the watchdog can only
+ * fire late, never early, so the base costs nothing but recovery time
+ * from a real hang. 2048x2048 at 100 MHz: 200 + 168 = 368 ms. The model
+ * computes on a CPU emulated by QEMU, which is far slower and shared.
  */
 const struct zt_variant zt_variant_core = {
 	.model = false,
-	.timeout_base_ms = 50,
-	.timeout_per_mpix_ms = 40,
+	.timeout_base_ms = 200,
+	.timeout_cycle_mul = 4,
+	.reset_required = true,
+	.check_rate = true,
 };
 
 const struct zt_variant zt_variant_model = {
@@ -70,6 +105,9 @@ const struct zt_variant zt_variant_model = {
 	.timeout_base_ms = 2000,
 	.timeout_per_mpix_ms = 5000,
 };
+
+/* Slowest ap_clk accepted: the reset timing of zynqtag-hw.c assumes it. */
+#define ZT_MIN_CLK_HZ		10000000UL
 
 static struct dentry *zt_debugfs_root;
 
@@ -169,6 +207,14 @@ static void zt_try_pix(struct zt_ctx *ctx, enum v4l2_buf_type type,
 
 		pix->width = out->width;
 		pix->height = out->height;
+		/*
+		 * Both formats report the source frame's colorimetry, the
+		 * gradient planes too, though their values are no colours
+		 * (V4L2_COLORSPACE_RAW would say so): the V4L2 rule for a
+		 * mem2mem device that does no colour conversion, which
+		 * v4l2-compliance enforces (CAPTURE's colorimetry must equal
+		 * OUTPUT's, and follow it on S_FMT).
+		 */
 		pix->colorspace = out->colorspace;
 		pix->xfer_func = out->xfer_func;
 		pix->ycbcr_enc = out->ycbcr_enc;
@@ -230,14 +276,63 @@ static void zt_default_formats(struct zt_ctx *ctx)
 /* Jobs: m2m callbacks, interrupt, watchdog                            */
 /* ------------------------------------------------------------------ */
 
+/* The watchdog budget of a job, milliseconds (see the variants). */
 static unsigned int zt_timeout_ms(struct zt_dev *zt, const struct zt_job *job)
 {
-	u32 kpix = job->width * job->height / 1000;
+	const struct zt_variant *v = zt->variant;
+	u64 pix = (u64)job->width * job->height;
+	unsigned int ms;
 
-	if (watchdog_ms)
-		return watchdog_ms;
-	return zt->variant->timeout_base_ms +
-	       DIV_ROUND_UP(kpix * zt->variant->timeout_per_mpix_ms, 1000);
+	if (v->timeout_cycle_mul)
+		ms = v->timeout_base_ms +
+		     DIV64_U64_ROUND_UP(pix * v->timeout_cycle_mul * MSEC_PER_SEC,
+					zt->clk_rate);
+	else
+		ms = v->timeout_base_ms +
+		     DIV64_U64_ROUND_UP(pix * v->timeout_per_mpix_ms, 1000000);
+	atomic_set(&zt->stats.budget_ms, ms);
+	return watchdog_ms ? watchdog_ms : ms;
+}
+
+/*
+ * Errors every queue of every open context: blocked DQBUF and poll
+ * return at once (-EIO), QBUF fails until STREAMOFF. For a dead core and
+ * for remove(). vb2_queue_error only sets a flag and wakes the waiters.
+ */
+static void zt_error_all_queues(struct zt_dev *zt)
+{
+	struct zt_ctx *ctx;
+	unsigned long flags;
+
+	/* irqsave: a dead core is found in device_run, maybe in an irq */
+	spin_lock_irqsave(&zt->ctx_lock, flags);
+	list_for_each_entry(ctx, &zt->ctxs, list) {
+		vb2_queue_error(v4l2_m2m_get_src_vq(ctx->fh.m2m_ctx));
+		vb2_queue_error(v4l2_m2m_get_dst_vq(ctx->fh.m2m_ctx));
+	}
+	spin_unlock_irqrestore(&zt->ctx_lock, flags);
+}
+
+/*
+ * The core did not come back to idle: it may still move data in and out
+ * of buffers that were handed back to userspace, and its late ap_done
+ * would complete whatever job came next. Never start it again.
+ */
+void zt_mark_dead(struct zt_dev *zt, const char *why)
+{
+	unsigned long flags;
+	bool was;
+
+	spin_lock_irqsave(&zt->irqlock, flags);
+	was = zt->dead;
+	zt->dead = true;
+	spin_unlock_irqrestore(&zt->irqlock, flags);
+	if (was)
+		return;
+	dev_err(zt->dev,
+		"core %s: device disabled (queues errored, STREAMON fails) until the core is reset and the driver rebound\n",
+		why);
+	zt_error_all_queues(zt);
 }
 
 /* Completes the job of ctx; its owner (irq or watchdog) has taken it. */
@@ -262,7 +357,11 @@ static void zt_job_finish(struct zt_dev *zt, struct zt_ctx *ctx,
 	v4l2_m2m_job_finish(zt->m2m_dev, m2m_ctx);
 }
 
-/* May run in interrupt context (from v4l2_m2m_job_finish): no sleeping. */
+/*
+ * Called by the m2m core from the ioctl that made a job ready (QBUF,
+ * STREAMON) or from v4l2_m2m_job_finish(), which the interrupt handler
+ * calls: so possibly in hard interrupt context, never sleeping.
+ */
 static void zt_device_run(void *priv)
 {
 	struct zt_ctx *ctx = priv;
@@ -296,8 +395,18 @@ static void zt_device_run(void *priv)
 	zt_blur_coefs_from_sigma(READ_ONCE(ctx->sigma_centi), &job.coefs);
 
 	timeout = zt_timeout_ms(zt, &job);
+	/* ap_start on a busy core would be latched and run later: never */
+	if (!READ_ONCE(zt->dead) && !zt_hw_idle_atomic(zt))
+		zt_mark_dead(zt, "busy before a start");
 	spin_lock_irqsave(&zt->irqlock, flags);
 	zt->curr_ctx = ctx;
+	if (zt->dead) {
+		/* end the job with an error from the watchdog, at once */
+		zt->deadline = jiffies;
+		mod_delayed_work(system_wq, &zt->watchdog, 0);
+		spin_unlock_irqrestore(&zt->irqlock, flags);
+		return;
+	}
 	zt->deadline = jiffies + msecs_to_jiffies(timeout);
 	mod_delayed_work(system_wq, &zt->watchdog, msecs_to_jiffies(timeout));
 	spin_unlock_irqrestore(&zt->irqlock, flags);
@@ -316,14 +425,15 @@ static irqreturn_t zt_irq(int irq, void *data)
 	struct zt_ctx *ctx;
 	u32 status;
 
+	/* under irqlock: the watchdog reads and acks ISR the same way */
+	spin_lock(&zt->irqlock);
 	status = zt_hw_irq_status(zt);
 	if (!status) {
+		spin_unlock(&zt->irqlock);
 		atomic_inc(&zt->stats.spurious);
 		return IRQ_NONE;
 	}
 	zt_hw_irq_ack(zt, status);
-
-	spin_lock(&zt->irqlock);
 	ctx = zt->curr_ctx;
 	zt->curr_ctx = NULL;
 	spin_unlock(&zt->irqlock);
@@ -336,6 +446,43 @@ static irqreturn_t zt_irq(int irq, void *data)
 	atomic_inc(&zt->stats.done);
 	zt_job_finish(zt, ctx, VB2_BUF_STATE_DONE);
 	return IRQ_HANDLED;
+}
+
+/*
+ * After a timeout, before the job's buffers go back to userspace: the
+ * core must be idle. With a reset line, pulse it; without, the core can
+ * only be waited for (one more budget): a job that finishes late still
+ * leaves the core usable, its ap_done is consumed here (counted as
+ * stale) so it cannot complete the next job. A core still busy is dead.
+ */
+static void zt_watchdog_recover(struct zt_dev *zt, struct zt_ctx *ctx)
+{
+	unsigned int budget = atomic_read(&zt->stats.budget_ms);
+	u32 isr;
+
+	if (zt->reset_gpio) {
+		dev_err_ratelimited(zt->dev,
+				    "job timed out after %u ms (%d so far): resetting the core\n",
+				    watchdog_ms ? watchdog_ms : budget,
+				    atomic_read(&zt->stats.timeouts));
+		if (zt_hw_reset(zt))
+			zt_mark_dead(zt, "still busy after a reset");
+		return;
+	}
+	if (!zt_hw_wait_idle(zt, watchdog_ms ? watchdog_ms : budget)) {
+		zt_mark_dead(zt, "still busy after a timeout, and no reset-gpios to reset it");
+		return;
+	}
+	spin_lock_irq(&zt->irqlock);
+	isr = zt_hw_irq_status(zt);
+	if (isr) {
+		zt_hw_irq_ack(zt, isr);
+		atomic_inc(&zt->stats.stale);
+	}
+	spin_unlock_irq(&zt->irqlock);
+	dev_err_ratelimited(zt->dev,
+			    "job timed out (%d so far): the core finished it late (no reset-gpios)\n",
+			    atomic_read(&zt->stats.timeouts));
 }
 
 static void zt_watchdog(struct work_struct *work)
@@ -357,13 +504,14 @@ static void zt_watchdog(struct work_struct *work)
 	spin_unlock_irq(&zt->irqlock);
 	if (!ctx)
 		return;
+	if (zt->dead) {
+		/* a job scheduled after the core died: not started */
+		zt_job_finish(zt, ctx, VB2_BUF_STATE_ERROR);
+		return;
+	}
 
 	atomic_inc(&zt->stats.timeouts);
-	dev_err_ratelimited(zt->dev,
-			    "job timed out (%d so far): resetting the core\n",
-			    atomic_read(&zt->stats.timeouts));
-	/* the core must be quiet before its buffers go back to userspace */
-	zt_hw_reset(zt);
+	zt_watchdog_recover(zt, ctx);
 	zt_job_finish(zt, ctx, VB2_BUF_STATE_ERROR);
 }
 
@@ -434,23 +582,33 @@ static int zt_enum_fmt(struct file *file, void *priv, struct v4l2_fmtdesc *f)
 	return 0;
 }
 
+/*
+ * The format ioctls run without the video device's lock (vfd.lock is
+ * NULL): each takes its own context's vb_mutex, which the queue ioctls
+ * of that context hold too.
+ */
 static int zt_g_fmt(struct file *file, void *priv, struct v4l2_format *f)
 {
 	struct zt_ctx *ctx = zt_fh_to_ctx(priv);
 
+	mutex_lock(&ctx->vb_mutex);
 	f->fmt.pix_mp = zt_q_data(ctx, f->type)->pix;
+	mutex_unlock(&ctx->vb_mutex);
 	return 0;
 }
 
 static int zt_try_fmt(struct file *file, void *priv, struct v4l2_format *f)
 {
-	zt_try_pix(zt_fh_to_ctx(priv), f->type, &f->fmt.pix_mp);
+	struct zt_ctx *ctx = zt_fh_to_ctx(priv);
+
+	mutex_lock(&ctx->vb_mutex);
+	zt_try_pix(ctx, f->type, &f->fmt.pix_mp);
+	mutex_unlock(&ctx->vb_mutex);
 	return 0;
 }
 
-static int zt_s_fmt(struct file *file, void *priv, struct v4l2_format *f)
+static int zt_s_fmt_locked(struct zt_ctx *ctx, struct v4l2_format *f)
 {
-	struct zt_ctx *ctx = zt_fh_to_ctx(priv);
 	struct v4l2_pix_format_mplane *pix = &f->fmt.pix_mp;
 	struct vb2_queue *vq, *cap_vq;
 
@@ -472,6 +630,17 @@ static int zt_s_fmt(struct file *file, void *priv, struct v4l2_format *f)
 		zt_set_q_data(ctx, f->type, pix);
 	}
 	return 0;
+}
+
+static int zt_s_fmt(struct file *file, void *priv, struct v4l2_format *f)
+{
+	struct zt_ctx *ctx = zt_fh_to_ctx(priv);
+	int ret;
+
+	mutex_lock(&ctx->vb_mutex);
+	ret = zt_s_fmt_locked(ctx, f);
+	mutex_unlock(&ctx->vb_mutex);
+	return ret;
 }
 
 static int zt_enum_framesizes(struct file *file, void *priv,
@@ -540,11 +709,9 @@ static int zt_open(struct file *file)
 		return -ENOMEM;
 	ctx->zt = zt;
 	ctx->sigma_centi = ZT_SIGMA_DEFAULT_CENTI;
+	mutex_init(&ctx->vb_mutex);
+	INIT_LIST_HEAD(&ctx->list);
 
-	if (mutex_lock_interruptible(&zt->mutex)) {
-		kfree(ctx);
-		return -ERESTARTSYS;
-	}
 	v4l2_fh_init(&ctx->fh, video_devdata(file));
 	file->private_data = &ctx->fh;
 
@@ -564,16 +731,18 @@ static int zt_open(struct file *file)
 		ret = PTR_ERR(ctx->fh.m2m_ctx);
 		goto err_hdl;
 	}
-	ctx->fh.m2m_ctx->q_lock = &zt->mutex;
+	ctx->fh.m2m_ctx->q_lock = &ctx->vb_mutex;
 	v4l2_fh_add(&ctx->fh);
+	spin_lock_irq(&zt->ctx_lock);
+	list_add_tail(&ctx->list, &zt->ctxs);
+	spin_unlock_irq(&zt->ctx_lock);
 	atomic_inc(&zt_live_ctxs);
-	mutex_unlock(&zt->mutex);
 	return 0;
 
 err_hdl:
 	v4l2_ctrl_handler_free(&ctx->hdl);
 	v4l2_fh_exit(&ctx->fh);
-	mutex_unlock(&zt->mutex);
+	mutex_destroy(&ctx->vb_mutex);
 	kfree(ctx);
 	return ret;
 }
@@ -583,13 +752,20 @@ static int zt_release(struct file *file)
 	struct zt_dev *zt = video_drvdata(file);
 	struct zt_ctx *ctx = zt_fh_to_ctx(file->private_data);
 
+	spin_lock_irq(&zt->ctx_lock);
+	list_del(&ctx->list);
+	spin_unlock_irq(&zt->ctx_lock);
 	v4l2_fh_del(&ctx->fh);
 	v4l2_fh_exit(&ctx->fh);
-	mutex_lock(&zt->mutex);
-	/* waits for this context's job in flight, then stops its queues */
+	/*
+	 * Waits for this context's job in flight (at worst a watchdog
+	 * period), then stops its queues: under this context's lock only.
+	 */
+	mutex_lock(&ctx->vb_mutex);
 	v4l2_m2m_ctx_release(ctx->fh.m2m_ctx);
-	mutex_unlock(&zt->mutex);
+	mutex_unlock(&ctx->vb_mutex);
 	v4l2_ctrl_handler_free(&ctx->hdl);
+	mutex_destroy(&ctx->vb_mutex);
 	kfree(ctx);
 	atomic_dec(&zt_live_ctxs);
 	return 0;
@@ -608,19 +784,13 @@ static const struct v4l2_file_operations zt_fops = {
 /* Power management                                                    */
 /* ------------------------------------------------------------------ */
 
-static int zt_runtime_suspend(struct device *dev)
+/*
+ * Turns the core's side on: the driver's enable of ap_clk, the interrupt
+ * registers (the core is idle: nothing runs while no queue streams), the
+ * interrupt. And off again, in the reverse order.
+ */
+static int zt_power_on(struct zt_dev *zt)
 {
-	struct zt_dev *zt = dev_get_drvdata(dev);
-
-	/* no register access (the irq handler's) with the clock gated */
-	disable_irq(zt->irq);
-	clk_disable_unprepare(zt->clk);
-	return 0;
-}
-
-static int zt_runtime_resume(struct device *dev)
-{
-	struct zt_dev *zt = dev_get_drvdata(dev);
 	int ret;
 
 	ret = clk_prepare_enable(zt->clk);
@@ -629,6 +799,24 @@ static int zt_runtime_resume(struct device *dev)
 	zt_hw_init(zt);
 	enable_irq(zt->irq);
 	return 0;
+}
+
+static void zt_power_off(struct zt_dev *zt)
+{
+	/* no register access (the irq handler's) without the clock */
+	disable_irq(zt->irq);
+	clk_disable_unprepare(zt->clk);
+}
+
+static int zt_runtime_suspend(struct device *dev)
+{
+	zt_power_off(dev_get_drvdata(dev));
+	return 0;
+}
+
+static int zt_runtime_resume(struct device *dev)
+{
+	return zt_power_on(dev_get_drvdata(dev));
 }
 
 static int zt_suspend(struct device *dev)
@@ -670,6 +858,10 @@ static int zt_stats_show(struct seq_file *s, void *unused)
 		   atomic_read(&zt->stats.timeouts),
 		   atomic_read(&zt->stats.spurious),
 		   atomic_read(&zt->stats.stale));
+	seq_printf(s, "resets %d\nbudget_ms %d\ndead %d\nreset_line %d\nclk_hz %lu\nident %#x\nversion %#x\n",
+		   atomic_read(&zt->stats.resets),
+		   atomic_read(&zt->stats.budget_ms), READ_ONCE(zt->dead),
+		   !!zt->reset_gpio, zt->clk_rate, zt->ident, zt->version);
 	return 0;
 }
 DEFINE_SHOW_ATTRIBUTE(zt_stats);
@@ -701,7 +893,7 @@ static void zt_vfd_release(struct video_device *vfd)
 
 	v4l2_m2m_release(zt->m2m_dev);
 	v4l2_device_unregister(&zt->v4l2_dev);
-	mutex_destroy(&zt->mutex);
+	mutex_destroy(&zt->pm_lock);
 	kfree(zt);
 	atomic_dec(&zt_live_devs);
 }
@@ -731,18 +923,38 @@ static int zt_parse_dt(struct zt_dev *zt)
 	return 0;
 }
 
+/*
+ * A register access to the PL before its bitstream is loaded hangs the
+ * CPU on M_AXI_GP0. The overlays put the node under the FPGA region, whose
+ * driver creates it only after the FPGA manager has programmed the
+ * bitstream (or, for a tree merged at boot, because the boot loader did);
+ * a core node anywhere else is refused before any access.
+ */
+static int zt_check_pl(struct zt_dev *zt)
+{
+	struct device_node *parent = of_get_parent(zt->dev->of_node);
+	bool region = parent && of_device_is_compatible(parent, "fpga-region");
+
+	of_node_put(parent);
+	if (region)
+		return 0;
+	return dev_err_probe(zt->dev, -ENODEV,
+			     "not under an FPGA region: cannot know that the PL is programmed, refusing to touch its registers\n");
+}
+
 static int zt_init_regs(struct zt_dev *zt, struct platform_device *pdev)
 {
 	struct device *dev = &pdev->dev;
 	struct resource *res;
 	void __iomem *base;
+	int ret;
 
 	res = platform_get_resource(pdev, IORESOURCE_MEM, 0);
 	if (!res || resource_size(res) < ZT_REG_SPAN)
 		return dev_err_probe(dev, -EINVAL,
 				     "reg must span at least %#x bytes\n",
 				     ZT_REG_SPAN);
-	if (zt->variant->model) {
+	if (zt->variant->model || bench_model) {
 		/* the model answers the accesses itself; reg is not mapped */
 		zt->model = zt_model_create(zt, &zt->regmap);
 		if (IS_ERR(zt->model))
@@ -750,6 +962,9 @@ static int zt_init_regs(struct zt_dev *zt, struct platform_device *pdev)
 					     "cannot create the model\n");
 		return 0;
 	}
+	ret = zt_check_pl(zt);
+	if (ret)
+		return ret;
 	base = devm_ioremap_resource(dev, res);
 	if (IS_ERR(base))
 		return PTR_ERR(base);
@@ -758,6 +973,62 @@ static int zt_init_regs(struct zt_dev *zt, struct platform_device *pdev)
 		return dev_err_probe(dev, PTR_ERR(zt->regmap),
 				     "cannot create the regmap\n");
 	return 0;
+}
+
+/*
+ * ap_clk: the overlay sets FCLK0 with assigned-clock-rates to the rate
+ * the bitstream was built (timing-closed) for, and the clock framework has
+ * applied it before probe. A faster clock breaks timing; a slower one only
+ * slows the core (the watchdog budget follows the measured rate).
+ */
+static int zt_check_clock(struct zt_dev *zt)
+{
+	struct device *dev = zt->dev;
+	u32 built = 0;
+
+	zt->clk_rate = clk_get_rate(zt->clk);
+	if (!zt->variant->check_rate)
+		return 0;
+	if (device_property_read_u32(dev, "assigned-clock-rates", &built) ||
+	    !built)
+		return dev_err_probe(dev, -EINVAL,
+				     "no assigned-clock-rates: the rate of ap_clk the bitstream was built for\n");
+	if (zt->clk_rate < ZT_MIN_CLK_HZ ||
+	    zt->clk_rate > built + built / 1000)
+		return dev_err_probe(dev, -EINVAL,
+				     "ap_clk runs at %lu Hz, the bitstream needs %lu..%u Hz\n",
+				     zt->clk_rate, ZT_MIN_CLK_HZ, built);
+	return 0;
+}
+
+/*
+ * With the clock on: pulse the reset (the core may be anywhere after a
+ * previous driver or a warm reboot), wait for idle, identify the core.
+ */
+static int zt_probe_hw(struct zt_dev *zt)
+{
+	int ret;
+
+	if (IS_ENABLED(CONFIG_PM))
+		ret = pm_runtime_resume_and_get(zt->dev);
+	else
+		ret = zt_power_on(zt);
+	if (ret)
+		return dev_err_probe(zt->dev, ret, "cannot power the core\n");
+	ret = zt_hw_reset(zt);
+	if (ret)
+		dev_err_probe(zt->dev, -EIO, "core busy at probe%s\n",
+			      zt->reset_gpio ? " after a reset" :
+					       ", and no reset-gpios to reset it");
+	else
+		ret = zt_hw_check_ident(zt);
+	if (!ret)
+		zt_hw_init(zt);
+	if (IS_ENABLED(CONFIG_PM))
+		pm_runtime_put_autosuspend(zt->dev);
+	else if (ret)
+		zt_power_off(zt);
+	return ret;
 }
 
 static int zt_probe(struct platform_device *pdev)
@@ -771,8 +1042,10 @@ static int zt_probe(struct platform_device *pdev)
 		return -ENOMEM;
 	zt->dev = dev;
 	zt->variant = device_get_match_data(dev);
-	mutex_init(&zt->mutex);
+	mutex_init(&zt->pm_lock);
 	spin_lock_init(&zt->irqlock);
+	spin_lock_init(&zt->ctx_lock);
+	INIT_LIST_HEAD(&zt->ctxs);
 	INIT_DELAYED_WORK(&zt->watchdog, zt_watchdog);
 	platform_set_drvdata(pdev, zt);
 
@@ -788,20 +1061,25 @@ static int zt_probe(struct platform_device *pdev)
 		ret = dev_err_probe(dev, PTR_ERR(zt->clk), "no ap_clk\n");
 		goto err_free;
 	}
-	/* deasserted: the core leaves reset when its clock starts */
+	ret = zt_check_clock(zt);
+	if (ret)
+		goto err_free;
+	/* deasserted; zt_probe_hw pulses it */
 	zt->reset_gpio = devm_gpiod_get_optional(dev, "reset", GPIOD_OUT_LOW);
 	if (IS_ERR(zt->reset_gpio)) {
 		ret = dev_err_probe(dev, PTR_ERR(zt->reset_gpio),
 				    "bad reset-gpios\n");
 		goto err_free;
 	}
+	if (!zt->reset_gpio && zt->variant->reset_required)
+		dev_warn(dev, "no reset-gpios: a hung core cannot be recovered, the device goes dead at its first timeout\n");
 
 	zt->irq = platform_get_irq(pdev, 0);
 	if (zt->irq < 0) {
 		ret = zt->irq;
 		goto err_free;
 	}
-	/* enabled by runtime resume, disabled by runtime suspend */
+	/* enabled by zt_power_on, disabled by zt_power_off */
 	ret = devm_request_irq(dev, zt->irq, zt_irq, IRQF_NO_AUTOEN,
 			       dev_name(dev), zt);
 	if (ret) {
@@ -824,9 +1102,13 @@ static int zt_probe(struct platform_device *pdev)
 	pm_runtime_use_autosuspend(dev);
 	pm_runtime_enable(dev);
 
-	ret = v4l2_device_register(dev, &zt->v4l2_dev);
+	ret = zt_probe_hw(zt);
 	if (ret)
 		goto err_pm;
+
+	ret = v4l2_device_register(dev, &zt->v4l2_dev);
+	if (ret)
+		goto err_hw;
 
 	zt->m2m_dev = v4l2_m2m_init(&zt_m2m_ops);
 	if (IS_ERR(zt->m2m_dev)) {
@@ -836,7 +1118,8 @@ static int zt_probe(struct platform_device *pdev)
 	}
 
 	zt->vfd = zt_vfd_template;
-	zt->vfd.lock = &zt->mutex;
+	/* no device-wide lock: every context locks itself (zt_ctx) */
+	zt->vfd.lock = NULL;
 	zt->vfd.v4l2_dev = &zt->v4l2_dev;
 	video_set_drvdata(&zt->vfd, zt);
 	zt_debugfs_init(zt);
@@ -848,10 +1131,14 @@ static int zt_probe(struct platform_device *pdev)
 		goto err_m2m;
 	}
 	atomic_inc(&zt_live_devs);
-	dev_info(dev, "%s registered as %s, max %ux%u, irq %d\n",
+	dev_info(dev, "%s%s registered as %s, max %ux%u, irq %d, ap_clk %lu Hz, %s, core %#x v%u.%u\n",
 		 zt->variant->model ? "model" : "core",
+		 zt->model && !zt->variant->model ? " (bench model)" : "",
 		 video_device_node_name(&zt->vfd), zt->max_width,
-		 zt->max_height, zt->irq);
+		 zt->max_height, zt->irq, zt->clk_rate,
+		 zt->reset_gpio ? "reset line" : "no reset line", zt->ident,
+		 ZT_VERSION_GET_MAJOR(zt->version),
+		 ZT_VERSION_GET_MINOR(zt->version));
 	return 0;
 
 err_m2m:
@@ -859,19 +1146,26 @@ err_m2m:
 	v4l2_m2m_release(zt->m2m_dev);
 err_v4l2:
 	v4l2_device_unregister(&zt->v4l2_dev);
+err_hw:
+	if (!IS_ENABLED(CONFIG_PM))
+		zt_power_off(zt);
 err_pm:
 	pm_runtime_disable(dev);
+	if (IS_ENABLED(CONFIG_PM) && !pm_runtime_status_suspended(dev))
+		zt_power_off(zt);
+	pm_runtime_set_suspended(dev);
 	pm_runtime_dont_use_autosuspend(dev);
 err_free:
-	mutex_destroy(&zt->mutex);
+	mutex_destroy(&zt->pm_lock);
 	kfree(zt);
 	return ret;
 }
 
 /*
- * Unbind, possibly with file handles open and streaming. After this no
- * job runs and nothing touches the hardware; the handles see -ENODEV and
- * zt itself lives on until the last one is closed (zt_vfd_release).
+ * Unbind, possibly with file handles open, streaming, or asleep in DQBUF
+ * or poll. After this no job runs and nothing touches the hardware; the
+ * handles see -ENODEV (a sleeper wakes with -EIO first) and zt itself
+ * lives on until the last one is closed (zt_vfd_release).
  */
 static void zt_remove(struct platform_device *pdev)
 {
@@ -881,21 +1175,24 @@ static void zt_remove(struct platform_device *pdev)
 	/* waits for the job in flight (at worst the watchdog ends it) */
 	v4l2_m2m_suspend(zt->m2m_dev);
 
-	mutex_lock(&zt->mutex);
+	mutex_lock(&zt->pm_lock);
 	zt->unbound = true;
 	/* the references of queues still streaming in open handles */
 	while (zt->pm_users) {
 		zt->pm_users--;
 		pm_runtime_put_noidle(dev);
 	}
-	mutex_unlock(&zt->mutex);
+	mutex_unlock(&zt->pm_lock);
+
+	/* wake every waiter of every context before the node goes */
+	zt_error_all_queues(zt);
 
 	debugfs_remove_recursive(zt->debugfs);
 	cancel_delayed_work_sync(&zt->watchdog);
 
 	pm_runtime_disable(dev);
-	if (!pm_runtime_status_suspended(dev))
-		zt_runtime_suspend(dev);
+	if (!IS_ENABLED(CONFIG_PM) || !pm_runtime_status_suspended(dev))
+		zt_power_off(zt);
 	pm_runtime_set_suspended(dev);
 	pm_runtime_dont_use_autosuspend(dev);
 

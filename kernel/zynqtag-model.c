@@ -8,7 +8,12 @@
  * (sizes, strides, coefficients, plane mask, bus addresses, ap_start) and
  * answers as the Vitis HLS ap_ctrl_hs block does: ap_start/ap_idle/ap_ready
  * and clear-on-read ap_done in CTRL, GIE/IER, toggle-on-write ISR, and a
- * level interrupt while GIE && (ISR & IER).
+ * level interrupt while GIE && (ISR & IER). As on the silicon, ap_start
+ * written while a run is in progress is latched (CTRL reads it back) and
+ * starts the next run when the current one ends, with the argument
+ * registers as they are then; and the output registers IDENT and VERSION
+ * read 0 after a reset until a run (even a refused one) has written them,
+ * each with a clear-on-read ap_vld flag.
  *
  * Memory: the core's AXI master reads and writes the frames by bus
  * address. The model does the same through the CPU: it turns the bus
@@ -28,7 +33,10 @@
  * line would be. The bench's node uses a GIC SPI that nothing else drives.
  *
  * Reset: the core has no reset register, only its ap_rst_n pin (the
- * optional reset GPIO); zt_model_reset() models that pin.
+ * reset GPIO); zt_model_reset() models that pin, and the driver calls it
+ * only while it drives the GPIO. A node without reset-gpios has no way to
+ * reset the model either: a job still running after a timeout goes on,
+ * and its late completion arrives after the watchdog, as on the silicon.
  *
  * Frames are computed on an ordered workqueue with include/zynqtag/pixel.h,
  * the arithmetic the HLS core and the library's CPU backend share.
@@ -56,10 +64,11 @@
 struct zt_model {
 	struct zt_dev *zt;
 
-	/* lock protects regs, busy, done_latched, gen and job */
+	/* lock protects regs, busy, start_pending, done_latched, gen and job */
 	spinlock_t lock;
 	u32 regs[ZT_MODEL_NREGS];
-	bool busy;			/* between ap_start and ap_done */
+	bool busy;			/* a run in progress */
+	bool start_pending;		/* ap_start latched while busy */
 	bool done_latched;		/* CTRL.ap_done, clear on read */
 	u32 gen;			/* bumped by reset: drops a job in flight */
 	struct zt_job job;		/* arguments latched at ap_start */
@@ -292,6 +301,8 @@ static bool zt_model_irq_line(struct zt_model *m)
 	       (m->regs[ZT_REG_ISR / 4] & m->regs[ZT_REG_IER / 4]);
 }
 
+static void zt_model_start(struct zt_model *m);
+
 static void zt_model_work(struct work_struct *work)
 {
 	struct zt_model *m = container_of(to_delayed_work(work),
@@ -316,6 +327,11 @@ static void zt_model_work(struct work_struct *work)
 		m->regs[ZT_REG_ISR / 4] |= m->regs[ZT_REG_IER / 4] &
 					   ZT_REG_IRQ_DONE;
 		raise = zt_model_irq_line(m);
+		/* an ap_start latched during the run starts the next one */
+		if (m->start_pending) {
+			m->start_pending = false;
+			zt_model_start(m);
+		}
 	}
 	spin_unlock_irq(&m->lock);
 
@@ -345,6 +361,12 @@ static void zt_model_start(struct zt_model *m)
 	job->mag_addr = r[ZT_REG_MAG_ADDR / 4];
 	job->theta_addr = r[ZT_REG_THETA_ADDR / 4];
 
+	/* the output arguments, written by every run */
+	m->regs[ZT_REG_IDENT / 4] = ZT_IDENT_VALUE;
+	m->regs[ZT_REG_IDENT_CTRL / 4] = ZT_REG_OUT_VLD;
+	m->regs[ZT_REG_VERSION / 4] = ZT_VERSION_VALUE;
+	m->regs[ZT_REG_VERSION_CTRL / 4] = ZT_REG_OUT_VLD;
+
 	m->busy = true;
 	if (m->never_finish) {
 		m->never_finish--;
@@ -363,17 +385,25 @@ static int zt_model_reg_read(void *context, unsigned int reg,
 	if (reg >= ZT_REG_SPAN || reg % 4)
 		return -EINVAL;
 	spin_lock_irqsave(&m->lock, flags);
-	if (reg == ZT_REG_CTRL) {
+	switch (reg) {
+	case ZT_REG_CTRL:
 		*val = m->regs[0] & ZT_REG_CTRL_AUTO_RESTART;
-		if (m->busy)
+		if (m->start_pending)
 			*val |= ZT_REG_CTRL_AP_START;
-		else
+		if (!m->busy)
 			*val |= ZT_REG_CTRL_AP_IDLE | ZT_REG_CTRL_AP_READY;
 		if (m->done_latched)
 			*val |= ZT_REG_CTRL_AP_DONE;
 		m->done_latched = false;
-	} else {
+		break;
+	case ZT_REG_IDENT_CTRL:
+	case ZT_REG_VERSION_CTRL:
 		*val = m->regs[reg / 4];
+		m->regs[reg / 4] = 0;		/* ap_vld: clear on read */
+		break;
+	default:
+		*val = m->regs[reg / 4];
+		break;
 	}
 	spin_unlock_irqrestore(&m->lock, flags);
 	return 0;
@@ -392,7 +422,11 @@ static int zt_model_reg_write(void *context, unsigned int reg,
 	switch (reg) {
 	case ZT_REG_CTRL:
 		m->regs[0] = val & ZT_REG_CTRL_AUTO_RESTART;
-		if ((val & ZT_REG_CTRL_AP_START) && !m->busy)
+		if (!(val & ZT_REG_CTRL_AP_START))
+			break;
+		if (m->busy)
+			m->start_pending = true;	/* ap_ctrl_hs latches it */
+		else
 			zt_model_start(m);
 		break;
 	case ZT_REG_ISR:
@@ -404,6 +438,11 @@ static int zt_model_reg_write(void *context, unsigned int reg,
 		/* enabling a raised status bit raises the line */
 		raise = zt_model_irq_line(m);
 		break;
+	case ZT_REG_IDENT:
+	case ZT_REG_IDENT_CTRL:
+	case ZT_REG_VERSION:
+	case ZT_REG_VERSION_CTRL:
+		break;				/* read-only */
 	default:
 		m->regs[reg / 4] = val;
 		break;
@@ -414,24 +453,13 @@ static int zt_model_reg_write(void *context, unsigned int reg,
 	return 0;
 }
 
-static const struct regmap_config zt_model_regmap_config = {
-	.name = "zynqtag-model",
-	.reg_bits = 32,
-	.val_bits = 32,
-	.reg_stride = 4,
-	.max_register = ZT_REG_SPAN - 4,
-	.reg_read = zt_model_reg_read,
-	.reg_write = zt_model_reg_write,
-	/* spinlock: accessed from the interrupt handler */
-	.fast_io = true,
-};
-
 /* The ap_rst_n pin: drops the job in flight, registers to reset values. */
 void zt_model_reset(struct zt_model *m)
 {
 	spin_lock_irq(&m->lock);
 	m->gen++;
 	m->busy = false;
+	m->start_pending = false;
 	m->done_latched = false;
 	memset(m->regs, 0, sizeof(m->regs));
 	spin_unlock_irq(&m->lock);
@@ -471,9 +499,14 @@ static void zt_model_destroy(void *data)
 	destroy_workqueue(m->wq);
 }
 
-/* Creates the model and its regmap; both are device-managed. */
+/*
+ * Creates the model and its regmap; both are device-managed. The regmap
+ * has the core's register table (zt_hw_regmap_config: readable, writeable
+ * and precious registers) with the model's access callbacks.
+ */
 struct zt_model *zt_model_create(struct zt_dev *zt, struct regmap **regmap)
 {
+	struct regmap_config cfg = zt_hw_regmap_config;
 	struct device *dev = zt->dev;
 	struct zt_model *m;
 	int i, ret;
@@ -503,7 +536,10 @@ struct zt_model *zt_model_create(struct zt_dev *zt, struct regmap **regmap)
 	if (ret)
 		return ERR_PTR(ret);
 
-	*regmap = devm_regmap_init(dev, NULL, m, &zt_model_regmap_config);
+	cfg.name = "zynqtag-model";
+	cfg.reg_read = zt_model_reg_read;
+	cfg.reg_write = zt_model_reg_write;
+	*regmap = devm_regmap_init(dev, NULL, m, &cfg);
 	if (IS_ERR(*regmap))
 		return ERR_CAST(*regmap);
 	return m;

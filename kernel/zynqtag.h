@@ -14,6 +14,7 @@
 #define ZYNQTAG_PRIV_H
 
 #include <linux/atomic.h>
+#include <linux/list.h>
 #include <linux/mutex.h>
 #include <linux/spinlock.h>
 #include <linux/workqueue.h>
@@ -56,9 +57,17 @@ struct zt_q_data {
 /* What differs between the real core and its model. */
 struct zt_variant {
 	bool model;
-	/* watchdog: base time plus time per million pixels, milliseconds */
+	/*
+	 * Watchdog budget of one job: timeout_base_ms plus timeout_cycle_mul
+	 * times the frame's pixel count in ap_clk cycles (the core moves one
+	 * pixel per cycle) at the clock's rate, or, for the model (which
+	 * computes on the CPU), timeout_per_mpix_ms per million pixels.
+	 */
 	unsigned int timeout_base_ms;
+	unsigned int timeout_cycle_mul;
 	unsigned int timeout_per_mpix_ms;
+	bool reset_required;		/* a node without reset-gpios warns */
+	bool check_rate;		/* ap_clk must run at the core's rate */
 };
 
 /* One register-programming job, filled by device_run. */
@@ -77,6 +86,8 @@ struct zt_stats {
 	atomic_t timeouts;		/* jobs ended by the watchdog */
 	atomic_t spurious;		/* interrupts with no status bit set */
 	atomic_t stale;			/* ap_done with no job in flight */
+	atomic_t resets;		/* reset pulses (probe and watchdog) */
+	atomic_t budget_ms;		/* watchdog budget of the last job */
 };
 
 /**
@@ -99,9 +110,15 @@ struct zt_dev {
 	struct zt_model *model;		/* bound: non-NULL for the model */
 	int irq;
 	u32 max_width, max_height;	/* synthesis maxima from the DT */
+	unsigned long clk_rate;		/* ap_clk's rate at probe, Hz */
+	u32 ident, version;		/* read from the core at probe */
 
-	/* serialises the ioctls and the vb2 queues (vfd.lock, queue->lock) */
-	struct mutex mutex;
+	/*
+	 * ctx_lock protects ctxs, the list of open contexts (zt_ctx.list),
+	 * so that remove() and a dead core can error every queue.
+	 */
+	spinlock_t ctx_lock;
+	struct list_head ctxs;
 
 	/*
 	 * irqlock protects curr_ctx and deadline: the job in flight, shared
@@ -114,21 +131,38 @@ struct zt_dev {
 	struct delayed_work watchdog;
 
 	/*
-	 * Protected by mutex: pm_users counts the runtime-PM references of
-	 * streaming queues; unbound is set by remove(), after which no file
-	 * handle may touch the hardware or runtime PM.
+	 * pm_lock protects pm_users, the runtime-PM references of streaming
+	 * queues, and unbound, set by remove(), after which no file handle
+	 * may touch the hardware or runtime PM. A leaf lock: taken inside
+	 * the contexts' queue locks.
 	 */
+	struct mutex pm_lock;
 	unsigned int pm_users;
 	bool unbound;
+
+	/*
+	 * Set once when the core stays busy after a timeout (no reset line,
+	 * or a reset that does not bring it back): from then on no job is
+	 * started, queues are errored and STREAMON fails with -EIO, until a
+	 * rebind. Read locklessly, written under irqlock.
+	 */
+	bool dead;
 
 	struct zt_stats stats;
 	struct dentry *debugfs;		/* bound */
 };
 
-/* One open file handle: its own formats, controls and m2m context. */
+/*
+ * One open file handle: its own formats, controls and m2m context, and its
+ * own lock (vb_mutex: the two vb2 queues, the m2m context's q_lock and the
+ * formats), so that a context waiting for its job in flight (STREAMOFF,
+ * close) stalls no other context.
+ */
 struct zt_ctx {
 	struct v4l2_fh fh;
 	struct zt_dev *zt;
+	struct mutex vb_mutex;		/* this context's lock, see above */
+	struct list_head list;		/* in zt->ctxs, under zt->ctx_lock */
 	struct v4l2_ctrl_handler hdl;
 	u32 sigma_centi;		/* V4L2_CID_ZYNQTAG_BLUR_SIGMA */
 	struct zt_q_data out;		/* OUTPUT: GREY frames in */
@@ -165,12 +199,19 @@ extern const struct zt_variant zt_variant_model;
 int zt_buf_queue_init(void *priv, struct vb2_queue *src_vq,
 		      struct vb2_queue *dst_vq);
 
+/* zynqtag-core.c */
+void zt_mark_dead(struct zt_dev *zt, const char *why);
+
 /* zynqtag-hw.c */
+extern const struct regmap_config zt_hw_regmap_config;
 void zt_hw_init(struct zt_dev *zt);
+bool zt_hw_idle_atomic(struct zt_dev *zt);
+bool zt_hw_wait_idle(struct zt_dev *zt, unsigned int timeout_ms);
 void zt_hw_start(struct zt_dev *zt, const struct zt_job *job);
 u32 zt_hw_irq_status(struct zt_dev *zt);
 void zt_hw_irq_ack(struct zt_dev *zt, u32 status);
-void zt_hw_reset(struct zt_dev *zt);
+int zt_hw_reset(struct zt_dev *zt);
+int zt_hw_check_ident(struct zt_dev *zt);
 struct regmap *zt_hw_regmap_mmio(struct zt_dev *zt, void __iomem *base);
 
 /* zynqtag-model.c */

@@ -35,9 +35,15 @@
 
 /*
  * Controls. The class is V4L2_CTRL_CLASS_USER; the ids sit in a private
- * range of 16 above V4L2_CID_USER_BASE + 0x1100.
+ * range of 16 at V4L2_CID_USER_BASE + 0xe000 (0x0098e900..0x0098e90f).
+ * Mainline reserves driver ranges in v4l2-controls.h upwards from
+ * USER_BASE + 0x1000 (MIPI CCS alone has 0x10f0..0x116f, where this range
+ * used to sit; 6.12 has reached 0x11c0); vendor trees take offsets of
+ * their own (linux-xlnx: 0xc000, vivid: 0xf000); the class ends at
+ * 0xf6ff. zynqtag is out of tree and has no reservation: find the
+ * control by name or VIDIOC_QUERY_EXT_CTRL rather than by number.
  */
-#define V4L2_CID_ZYNQTAG_BASE		(V4L2_CID_USER_BASE + 0x1100)
+#define V4L2_CID_ZYNQTAG_BASE		(V4L2_CID_USER_BASE + 0xe000)
 /* Gaussian blur sigma in hundredths of a pixel, 0..200, default 80. */
 #define V4L2_CID_ZYNQTAG_BLUR_SIGMA	(V4L2_CID_ZYNQTAG_BASE + 0)
 
