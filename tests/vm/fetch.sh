@@ -6,7 +6,7 @@
 #   build/vm/userland/root/       the guest userland: every "guest" pin (armhf)
 # A second run with the same versions downloads nothing.
 #
-#   tests/vm/fetch.sh 6.1 6.12
+#   tests/vm/fetch.sh 6.1 6.12 [debug]   (debug: tests/vm/debug-kernel.sh)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/../.." && pwd)
@@ -70,6 +70,11 @@ fi
 
 # --- kernels ---
 for series in "$@"; do
+	if [ "$series" = debug ]; then
+		# built from Debian's linux-source, not downloaded
+		"$here/debug-kernel.sh" || exit 1
+		continue
+	fi
 	res=$("$here/resolve.sh" "$series") || exit 1
 	eval "$res"
 	have=$(dpkg-query -W -f='${Version}' "$ZT_KBUILD" 2>/dev/null || true)

@@ -9,6 +9,9 @@
 # line per kernel. Exit status non-zero on any failure.
 #
 #   tests/vm/run.sh 6.1 6.12        (make vm-test; KERNELS=6.1 for one)
+#   tests/vm/run.sh debug           (make vm-test KERNELS=debug: the debug
+#                                    kernel of debug-kernel.sh, KASAN, lockdep,
+#                                    DMA-API debug; slower, not in make test)
 # Needs: make kernel (zynqtag.ko per kernel), build/bin/zynqtag-planes,
 # optionally build-armhf/ (binaries for the hooks).
 set -uo pipefail
@@ -16,6 +19,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/../.." && pwd)
 vm=$top/build/vm
 QEMU_TIMEOUT=${ZT_VM_TIMEOUT:-1200}
+# the debug kernel runs the same bench several times slower
+QEMU_TIMEOUT_DEBUG=${ZT_VM_TIMEOUT_DEBUG:-4800}
 QEMU_SMP=${ZT_VM_SMP:-2}
 planes_tool=$top/build/bin/zynqtag-planes
 W=320 H=240
@@ -182,14 +187,24 @@ for k in "$@"; do
 	qemu-system-arm -M virt,dumpdtb="$d/base.dtb" -cpu cortex-a15 -m 512 -smp "$QEMU_SMP" \
 		-nodefaults -display none >"$d/dumpdtb.log" 2>&1 ||
 		die "cannot dump the virt dtb: $(cat "$d/dumpdtb.log")"
-	"$top/devicetree/vm/make-vm-dtb.sh" "$d/base.dtb" "$d/vm.dtb" >"$d/dtb.log" 2>&1 ||
+	# three nodes: the model with a reset line (PL061 line 0), the model
+	# without one, and the core compatible (backed by the model in the
+	# guest: bench_model=1) with FCLK0's stand-in and a reset line
+	gen=$top/devicetree/vm/make-vm-dtb.sh
+	{ "$gen" --reset-gpio 0 "$d/base.dtb" "$d/vm1.dtb" &&
+		"$gen" --addr 0x0b010000 --spi 201 "$d/vm1.dtb" "$d/vm2.dtb" &&
+		"$gen" --addr 0x0b020000 --spi 202 --compatible zynqtag,fpga-core-1.0 \
+			--reset-gpio 1 --clock-hz 142857142 "$d/vm2.dtb" "$d/vm.dtb"; } >"$d/dtb.log" 2>&1 ||
 		die "make-vm-dtb.sh failed: $(cat "$d/dtb.log")"
+	rm -f "$d/vm1.dtb" "$d/vm2.dtb"
 
 	rm -rf "$d/results" "$d/out.img"
 	mkdir -p "$d/results"
 	truncate -s 64M "$d/out.img"
 	echo "vm-test $k: booting $ZT_KVER (console: build/vm/$k/console.log)"
-	timeout -k 10 "$QEMU_TIMEOUT" qemu-system-arm -M virt -cpu cortex-a15 -m 512 -smp "$QEMU_SMP" \
+	tmo=$QEMU_TIMEOUT
+	[ "$k" != debug ] || tmo=$QEMU_TIMEOUT_DEBUG
+	timeout -k 10 "$tmo" qemu-system-arm -M virt -cpu cortex-a15 -m 512 -smp "$QEMU_SMP" \
 		-nodefaults -kernel "$d/root/boot/vmlinuz-$ZT_KVER" -initrd "$d/initrd.gz" -dtb "$d/vm.dtb" \
 		-append "console=ttyAMA0 cma=128M panic=-1 loglevel=6 zt.kernel=$k" \
 		-drive file="$d/out.img",if=none,format=raw,id=out -device virtio-blk-device,drive=out \
@@ -205,7 +220,7 @@ for k in "$@"; do
 		# no results disk: fall back on the console's RESULT lines
 		grep -a '^RESULT ' "$d/console.log" >"$d/results/results" 2>/dev/null
 	fi
-	[ $qrc -eq 0 ] || echo "RESULT qemu FAIL exit $qrc (timeout ${QEMU_TIMEOUT}s?)" >>"$res"
+	[ $qrc -eq 0 ] || echo "RESULT qemu FAIL exit $qrc (timeout ${tmo}s?)" >>"$res"
 	grep -aq 'ZT-GUEST: all checks run' "$d/console.log" ||
 		echo "RESULT guest-complete FAIL the guest did not finish its checks" >>"$res"
 

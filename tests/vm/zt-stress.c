@@ -12,6 +12,16 @@
  *   zt-stress closemid DEV N                      close with jobs in flight
  *   zt-stress hold     DEV READYFILE              stream until the device goes
  *   zt-stress fault    DEV DEBUGFS never|late|late-watchdog|spurious
+ *   zt-stress noreset  DEV DEBUGFS late|dead   a node without reset-gpios:
+ *                      a late completion after a timeout (stale, device
+ *                      goes on) or a core that stays busy (device dead:
+ *                      queues errored, STREAMON -EIO)
+ *   zt-stress sleepers DEV N READYFILE  N contexts asleep in DQBUF; each
+ *                      must wake with an error when the device is unbound
+ *   zt-stress closestall DEV DEBUGFS    while one context's close waits for
+ *                      its hung job, another context's ioctls do not wait
+ *   zt-stress cachecost DEV W H N REPS  cost of cached (non-coherent)
+ *                      CAPTURE planes: vb2's syncs and a CPU read, per frame
  * FMT is ZTMT or GREY. Exit status 0 on success; one line per failure.
  */
 #define _GNU_SOURCE
@@ -38,6 +48,8 @@
 #define DQ_TIMEOUT_MS 30000
 
 static const char *prog = "zt-stress";
+/* REQBUFS flags of CAPTURE (V4L2_MEMORY_FLAG_NON_COHERENT for cachecost) */
+static unsigned int cap_mem_flags;
 
 static void failf(const char *fmt, ...)
 {
@@ -196,12 +208,13 @@ static int zq_open(struct zq *q, const char *dev, int w, int h,
 		failf("S_FMT cap: %s", strerror(errno));
 		return -1;
 	}
-	/* colorimetry propagates from OUTPUT to CAPTURE */
+	/* colorimetry propagates from OUTPUT to CAPTURE (both formats) */
 	if (f.fmt.pix_mp.colorspace != V4L2_COLORSPACE_REC709 ||
 	    f.fmt.pix_mp.xfer_func != V4L2_XFER_FUNC_709 ||
 	    f.fmt.pix_mp.quantization != V4L2_QUANTIZATION_FULL_RANGE) {
-		failf("CAPTURE colorimetry %u/%u/%u not OUTPUT's", f.fmt.pix_mp.colorspace,
-		      f.fmt.pix_mp.xfer_func, f.fmt.pix_mp.quantization);
+		failf("CAPTURE colorimetry %u/%u/%u wrong for %.4s", f.fmt.pix_mp.colorspace,
+		      f.fmt.pix_mp.xfer_func, f.fmt.pix_mp.quantization,
+		      (const char *)&cap_fourcc);
 		return -1;
 	}
 	q->cap_planes = f.fmt.pix_mp.num_planes;
@@ -223,8 +236,14 @@ static int zq_open(struct zq *q, const char *dev, int w, int h,
 		rb.type = out ? V4L2_BUF_TYPE_VIDEO_OUTPUT_MPLANE :
 				V4L2_BUF_TYPE_VIDEO_CAPTURE_MPLANE;
 		rb.memory = V4L2_MEMORY_MMAP;
+		rb.flags = out ? 0 : cap_mem_flags;
 		if (xioctl(q->fd, VIDIOC_REQBUFS, &rb) || (int)rb.count < nbuf) {
 			failf("REQBUFS: %s (%u)", strerror(errno), rb.count);
+			return -1;
+		}
+		if (!out && (rb.flags & V4L2_MEMORY_FLAG_NON_COHERENT) != cap_mem_flags) {
+			failf("REQBUFS(CAPTURE) flags %#x, asked %#x (caps %#x)", rb.flags,
+			      cap_mem_flags, rb.capabilities);
 			return -1;
 		}
 		for (b = 0; b < nbuf; b++) {
@@ -741,6 +760,349 @@ out:
 	return ret;
 }
 
+/* A node without reset-gpios: nothing can reset the core. */
+static int run_noreset(const char *dev, const char *dbg, const char *kind)
+{
+	const char *par = "/sys/module/zynqtag/parameters";
+	struct zq q;
+	int r, ret = 1, t0, st0, err = 0, type;
+
+	if (zq_open(&q, dev, 64, 48, V4L2_PIX_FMT_ZT_MAGTHETA, 80, 2) ||
+	    zq_stream(&q, 1)) {
+		zq_close(&q);
+		return 1;
+	}
+	t0 = read_stat(dbg, "timeouts");
+	st0 = read_stat(dbg, "stale");
+	if (t0 < 0 || st0 < 0 || read_stat(dbg, "reset_line") != 0) {
+		failf("%s/stats: not a node without a reset line", dbg);
+		goto out;
+	}
+	if (write_file(par, "watchdog_ms", "300"))
+		goto out;
+	if (!strcmp(kind, "late")) {
+		/*
+		 * Times out at 300 ms, finishes at 450 ms, within the driver's
+		 * wait for idle: ERROR, one stale completion, and the next
+		 * jobs are correct (a start on the still-busy core would be
+		 * latched, and the late ap_done would complete it unwritten).
+		 */
+		if (write_file(dbg, "finish_late_ms", "450"))
+			goto out;
+		r = zq_frame(&q, 0, 4, NULL);
+		write_file(dbg, "finish_late_ms", "0");
+		if (r != 1) {
+			failf("late: result %d, want ERROR", r);
+			goto out;
+		}
+		for (r = 0; r < 3; r++)
+			if (zq_frame(&q, (r + 1) % 2, 20 + r, NULL)) {
+				failf("late: wrong frame %d after the late completion", r);
+				goto out;
+			}
+		if (read_stat(dbg, "timeouts") != t0 + 1 ||
+		    read_stat(dbg, "stale") != st0 + 1 ||
+		    read_stat(dbg, "dead") != 0) {
+			failf("late: timeouts %d -> %d, stale %d -> %d, dead %d", t0,
+			      read_stat(dbg, "timeouts"), st0, read_stat(dbg, "stale"),
+			      read_stat(dbg, "dead"));
+			goto out;
+		}
+		printf("noreset late: ERROR, 1 stale completion, then correct frames\n");
+		ret = 0;
+	} else if (!strcmp(kind, "dead")) {
+		/* never finishes: after the timeout and the wait, dead */
+		if (write_file(dbg, "never_finish", "1"))
+			goto out;
+		r = zq_frame(&q, 0, 5, &err);
+		if (!(r == 1 || (r < 0 && err == EIO))) {
+			failf("dead: result %d errno %d, want ERROR or EIO", r, err);
+			goto out;
+		}
+		if (read_stat(dbg, "dead") != 1) {
+			failf("dead: the device is not marked dead");
+			goto out;
+		}
+		/* errored queue: QBUF fails with EIO */
+		if (!zq_qbuf(&q, 0, 1) || errno != EIO) {
+			failf("dead: QBUF gave %s, want EIO", strerror(errno));
+			goto out;
+		}
+		if (zq_stream(&q, 0))
+			goto out;
+		type = V4L2_BUF_TYPE_VIDEO_OUTPUT_MPLANE;
+		if (!xioctl(q.fd, VIDIOC_STREAMON, &type) || errno != EIO) {
+			failf("dead: STREAMON gave %s, want EIO", strerror(errno));
+			goto out;
+		}
+		printf("noreset dead: ERROR, dead, QBUF and STREAMON fail with EIO\n");
+		ret = 0;
+	} else {
+		failf("unknown noreset test %s", kind);
+	}
+out:
+	write_file(par, "watchdog_ms", "0");
+	zq_stream(&q, 0);
+	zq_close(&q);
+	return ret;
+}
+
+/*
+ * N contexts, each streaming with one CAPTURE buffer queued and no OUTPUT
+ * buffer, so no job ever runs, asleep in a blocking DQBUF. The unbind must
+ * wake each one with an error (EIO from the errored queue, or ENODEV).
+ */
+static int run_sleepers(const char *dev, int n, const char *ready)
+{
+	int i, st, fails = 0, pipefd[2];
+	pid_t pid;
+	char c;
+
+	if (pipe(pipefd))
+		return 1;
+	for (i = 0; i < n; i++) {
+		pid = fork();
+		if (pid < 0) {
+			failf("fork: %s", strerror(errno));
+			return 1;
+		}
+		if (pid == 0) {
+			struct v4l2_plane pl[VIDEO_MAX_PLANES];
+			struct v4l2_buffer vb;
+			struct zq q;
+			long t;
+
+			close(pipefd[0]);
+			/* a CAPTURE buffer and no OUTPUT one: no job */
+			if (zq_open(&q, dev, 32, 24, V4L2_PIX_FMT_ZT_MAGTHETA, 80, 2) ||
+			    zq_stream(&q, 1) || zq_qbuf(&q, 0, 0)) {
+				failf("sleeper %d: set-up", i);
+				exit(1);
+			}
+			if (write(pipefd[1], "r", 1) != 1)
+				exit(1);
+			t = now_ms();
+			if (!zq_dqbuf(&q, 0, &vb, pl)) {
+				failf("sleeper %d: DQBUF returned a buffer", i);
+				exit(1);
+			}
+			if (errno != EIO && errno != ENODEV) {
+				failf("sleeper %d: DQBUF woke with %s", i, strerror(errno));
+				exit(1);
+			}
+			printf("sleeper %d: woke after %ld ms with %s\n", i, now_ms() - t,
+			       strerror(errno));
+			zq_close(&q);
+			exit(0);
+		}
+	}
+	close(pipefd[1]);
+	for (i = 0; i < n; i++)
+		if (read(pipefd[0], &c, 1) != 1) {
+			failf("a sleeper died before sleeping");
+			return 1;
+		}
+	usleep(200000);		/* into the DQBUF wait */
+	i = open(ready, O_CREAT | O_WRONLY, 0644);
+	if (i >= 0)
+		close(i);
+	while ((pid = wait(&st)) > 0)
+		if (!WIFEXITED(st) || WEXITSTATUS(st))
+			fails++;
+	if (fails)
+		failf("%d of %d sleepers failed", fails, n);
+	return !!fails;
+}
+
+/*
+ * Context A's job hangs (never_finish; the model's watchdog budget is
+ * seconds) and A closes, which waits for that job. Meanwhile context B's
+ * format and buffer ioctls must not wait for A: each one's lock is its
+ * own. B cannot run a job meanwhile (one core), so only ioctls are timed.
+ */
+static int run_closestall(const char *dev, const char *dbg)
+{
+	struct v4l2_capability cap;
+	struct v4l2_format f;
+	struct zq a, b;
+	long t0, worst = 0, t;
+	int i, ret = 1, st;
+	pid_t pid;
+
+	if (zq_open(&b, dev, 48, 32, V4L2_PIX_FMT_GREY, 80, 2)) {
+		zq_close(&b);
+		return 1;
+	}
+	if (write_file(dbg, "never_finish", "1"))
+		goto out;
+	pid = fork();
+	if (pid == 0) {
+		if (zq_open(&a, dev, 64, 48, V4L2_PIX_FMT_ZT_MAGTHETA, 80, 2) ||
+		    zq_stream(&a, 1) || zq_qbuf(&a, 0, 0) || zq_qbuf(&a, 1, 0))
+			exit(1);
+		usleep(100000);		/* the job is in the core */
+		t = now_ms();
+		zq_close(&a);		/* waits for the watchdog */
+		printf("closestall: A's close took %ld ms\n", now_ms() - t);
+		exit(0);
+	}
+	usleep(300000);			/* A is closing now */
+	t0 = now_ms();
+	for (i = 0; i < 20; i++) {
+		t = now_ms();
+		memset(&f, 0, sizeof(f));
+		f.type = V4L2_BUF_TYPE_VIDEO_CAPTURE_MPLANE;
+		if (xioctl(b.fd, VIDIOC_G_FMT, &f)) {
+			failf("closestall: G_FMT: %s", strerror(errno));
+			goto out;
+		}
+		if (xioctl(b.fd, VIDIOC_QUERYCAP, &cap)) {
+			failf("closestall: QUERYCAP: %s", strerror(errno));
+			goto out;
+		}
+		/* a queue ioctl: B's own queue lock */
+		if (zq_stream(&b, 1) || zq_stream(&b, 0)) {
+			failf("closestall: STREAMON/OFF on B");
+			goto out;
+		}
+		if (now_ms() - t > worst)
+			worst = now_ms() - t;
+		usleep(20000);
+	}
+	if (waitpid(pid, &st, 0) != pid || !WIFEXITED(st) || WEXITSTATUS(st)) {
+		failf("closestall: context A failed");
+		goto out;
+	}
+	if (read_stat(dbg, "timeouts") < 1) {
+		failf("closestall: A's job did not hang");
+		goto out;
+	}
+	if (worst > 500) {
+		failf("closestall: B's ioctls waited %ld ms for A's close", worst);
+		goto out;
+	}
+	printf("closestall: B's slowest ioctl %ld ms over %ld ms of A closing\n", worst,
+	       now_ms() - t0);
+	/* B works afterwards */
+	if (zq_stream(&b, 1) || zq_frame(&b, 0, 7, NULL))
+		goto out;
+	ret = 0;
+out:
+	write_file(dbg, "never_finish", "0");
+	zq_stream(&b, 0);
+	zq_close(&b);
+	return ret;
+}
+
+static long now_us(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec * 1000000L + ts.tv_nsec / 1000L;
+}
+
+/*
+ * The cost of CPU-cached CAPTURE planes: per frame, the time of the
+ * CAPTURE QBUF (vb2's clean for the device) and DQBUF (its invalidate for
+ * the CPU), and of one CPU pass over both planes, with coherent and with
+ * non-coherent buffers, each the minimum over REPS runs of N frames, the
+ * two modes interleaved. Every frame is also checked.
+ */
+struct cost {
+	long qbuf, dqbuf, read;
+};
+
+static int cost_run(const char *dev, int w, int h, int n, unsigned int flags,
+		    struct cost *c)
+{
+	struct v4l2_plane pl[VIDEO_MAX_PLANES];
+	struct v4l2_buffer vb;
+	struct zq q;
+	int i, p, ret = 1;
+	long t, sum = 0;
+
+	cap_mem_flags = flags;
+	if (zq_open(&q, dev, w, h, V4L2_PIX_FMT_ZT_MAGTHETA, 80, 2) || zq_stream(&q, 1))
+		goto out;
+	memset(c, 0, sizeof(*c));
+	for (i = 0; i < n; i++) {
+		struct pollfd pfd = { q.fd, POLLIN, 0 };
+		int idx = i % 2;
+
+		make_frame(q.frame, w, h, i);
+		for (p = 0; p < h; p++)
+			memcpy((uint8_t *)q.out[idx].p + p * q.out_bpl, q.frame + p * w, w);
+		if (zq_qbuf(&q, 1, idx))
+			goto out;
+		t = now_us();
+		if (zq_qbuf(&q, 0, idx))
+			goto out;
+		c->qbuf += now_us() - t;
+		if (poll(&pfd, 1, DQ_TIMEOUT_MS) <= 0)
+			goto out;
+		t = now_us();
+		if (zq_dqbuf(&q, 0, &vb, pl) || (vb.flags & V4L2_BUF_FLAG_ERROR))
+			goto out;
+		c->dqbuf += now_us() - t;
+		t = now_us();
+		for (p = 0; p < 2; p++) {
+			const uint32_t *v = q.cap[idx][p].p;
+			size_t k, words = q.cap_size[p] / 4;
+
+			for (k = 0; k < words; k++)
+				sum += v[k];
+		}
+		c->read += now_us() - t;
+		if (zq_dqbuf(&q, 1, &vb, pl))
+			goto out;
+		/* the bytes are right, cached or not */
+		ref_planes(q.frame, w, h, 80, q.rblur, q.rmag, q.rtheta);
+		if (zq_verify(&q, idx))
+			goto out;
+	}
+	c->qbuf /= n;
+	c->dqbuf /= n;
+	c->read /= n;
+	ret = sum == -1;	/* keep the reads */
+out:
+	zq_stream(&q, 0);
+	zq_close(&q);
+	cap_mem_flags = 0;
+	return ret;
+}
+
+static int run_cachecost(const char *dev, int w, int h, int n, int reps)
+{
+	struct cost best[2], c;
+	int r, m;
+
+	for (m = 0; m < 2; m++)
+		best[m].qbuf = best[m].dqbuf = best[m].read = 0x7fffffffL;
+	for (r = 0; r < reps; r++)
+		for (m = 0; m < 2; m++) {
+			if (cost_run(dev, w, h, n, m ? V4L2_MEMORY_FLAG_NON_COHERENT : 0, &c)) {
+				failf("cachecost: %s run failed", m ? "non-coherent" : "coherent");
+				return 1;
+			}
+			if (c.qbuf < best[m].qbuf)
+				best[m].qbuf = c.qbuf;
+			if (c.dqbuf < best[m].dqbuf)
+				best[m].dqbuf = c.dqbuf;
+			if (c.read < best[m].read)
+				best[m].read = c.read;
+		}
+	printf("cachecost %dx%d ZTMT (%d bytes of planes), min of %d runs x %d frames, us per frame:\n",
+	       w, h, 4 * w * h, reps, n);
+	for (m = 0; m < 2; m++)
+		printf("  %-12s QBUF(CAPTURE) %5ld  DQBUF(CAPTURE) %5ld  CPU read of the planes %6ld\n",
+		       m ? "non-coherent" : "coherent", best[m].qbuf, best[m].dqbuf, best[m].read);
+	printf("  sync cost (QBUF+DQBUF) non-coherent/coherent: %.2f; read non-coherent/coherent: %.2f\n",
+	       (double)(best[1].qbuf + best[1].dqbuf) / (double)(best[0].qbuf + best[0].dqbuf + 1),
+	       (double)best[1].read / (double)(best[0].read + 1));
+	return 0;
+}
+
 int main(int argc, char **argv)
 {
 	if (argc >= 8 && !strcmp(argv[1], "check"))
@@ -756,6 +1118,15 @@ int main(int argc, char **argv)
 		return run_hold(argv[2], argv[3]);
 	if (argc >= 5 && !strcmp(argv[1], "fault"))
 		return run_fault(argv[2], argv[3], argv[4]);
+	if (argc >= 5 && !strcmp(argv[1], "noreset"))
+		return run_noreset(argv[2], argv[3], argv[4]);
+	if (argc >= 5 && !strcmp(argv[1], "sleepers"))
+		return run_sleepers(argv[2], atoi(argv[3]), argv[4]);
+	if (argc >= 4 && !strcmp(argv[1], "closestall"))
+		return run_closestall(argv[2], argv[3]);
+	if (argc >= 7 && !strcmp(argv[1], "cachecost"))
+		return run_cachecost(argv[2], atoi(argv[3]), atoi(argv[4]), atoi(argv[5]),
+				     atoi(argv[6]));
 	fprintf(stderr, "usage: see the head of tests/vm/zt-stress.c\n");
 	return 2;
 }

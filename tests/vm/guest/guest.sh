@@ -6,7 +6,15 @@ K=$(sed -n 's/.*zt\.kernel=\([^ ]*\).*/\1/p' /proc/cmdline)
 OUT=/out
 STRESS=/zt/bin/zt-stress
 MOD=/lib/modules/zt/zynqtag.ko
+# bench_model=1: the core-compatible node (b020000) is backed by the model
+MODARGS=bench_model=1
 DRV=/sys/bus/platform/drivers/zynqtag
+# The bench's three nodes (devicetree/vm/make-vm-dtb.sh, run.sh): the model
+# with a reset line, the model without one, the core compatible (model-
+# backed, FCLK0 stand-in at 142857142 Hz, reset line).
+P_MAIN=b000000.zynqtag
+P_NR=b010000.zynqtag
+P_CORE=b020000.zynqtag
 : >$OUT/results
 
 result() { # name PASS|FAIL detail...
@@ -37,22 +45,34 @@ find_node() { # driver-name-prefix -> /dev/videoN
 	done
 	return 1
 }
-wait_node() {
+# the video node of a platform device
+node_of() {
+	for d in /sys/bus/platform/devices/$1/video4linux/video*; do
+		[ -e "$d" ] && echo /dev/${d##*/} && return 0
+	done
+	return 1
+}
+wait_node() { # [pdev]
 	i=0
-	while ! find_node zynqtag >/dev/null && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
-	find_node zynqtag
+	while ! node_of ${1:-$P_MAIN} >/dev/null && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
+	node_of ${1:-$P_MAIN}
+}
+stat_of() { # pdev key
+	sed -n "s/^$2 //p" /sys/kernel/debug/zynqtag/$1/stats
 }
 
 # --- modules ---
 modprobe videobuf2-dma-contig && modprobe v4l2-mem2mem
-if ! insmod $MOD; then
+if ! insmod $MOD $MODARGS; then
 	result load FAIL "insmod failed"
 	exit 1
 fi
 DEV=$(wait_node) || { result load FAIL "no zynqtag video node"; exit 1; }
-PDEV=$(basename "$(readlink -f /sys/class/video4linux/${DEV#/dev/}/device)")
+PDEV=$P_MAIN
 DBG=/sys/kernel/debug/zynqtag/$PDEV
-result load PASS "$DEV $PDEV"
+DEV_NR=$(wait_node $P_NR)
+DEV_CORE=$(wait_node $P_CORE)
+result load PASS "$DEV $PDEV, $DEV_NR $P_NR, $DEV_CORE $P_CORE"
 # vivid (DMABUF exporter, allocators=1: dma-contig) and vgem, for the
 # compliance run with -e and the hooks
 modprobe vivid n_devs=1 node_types=0x1 allocators=1
@@ -166,7 +186,7 @@ fi
 ok=0
 for i in $(seq 50); do
 	rmmod zynqtag || break
-	insmod $MOD || break
+	insmod $MOD $MODARGS || break
 	wait_node >/dev/null || break
 	ok=$((ok + 1))
 done
@@ -178,16 +198,98 @@ else
 fi
 PDEV=$(basename "$(readlink -f /sys/class/video4linux/${DEV#/dev/}/device)")
 
+# --- the real-core path (zynqtag,fpga-core-1.0 backed by the model) ---
+# probe: reset pulse, identification run, IDENT/VERSION, the clock rate
+# checked against assigned-clock-rates; frames through the core's path;
+# the watchdog budget it computes for them (200 ms + 4 cycles per pixel
+# at 142857142 Hz: 64x48 -> 201 ms; 2048x2048 would be 318 ms); a hung
+# job recovered by its reset line within that budget.
+if [ -z "$DEV_CORE" ]; then
+	result core-probe FAIL "the core node did not bind: $(dmesg | grep $P_CORE | tail -n 2 | tr '\n' ' ')"
+else
+	id=$(stat_of $P_CORE ident) ver=$(stat_of $P_CORE version) hz=$(stat_of $P_CORE clk_hz)
+	rl=$(stat_of $P_CORE reset_line) rs=$(stat_of $P_CORE resets)
+	if [ "$id" = 0x5a544147 ] && [ "$ver" = 0x10000 ] && [ "$hz" = 142857142 ] && [ "$rl" = 1 ] && [ "$rs" -ge 1 ]; then
+		result core-probe PASS "ident $id version $ver ap_clk $hz Hz, reset pulsed at probe"
+	else
+		result core-probe FAIL "ident $id version $ver clk $hz reset_line $rl resets $rs"
+	fi
+	check core-frames 120 $STRESS check "$DEV_CORE" 64 48 ZTMT 80 5
+	b=$(stat_of $P_CORE budget_ms)
+	if [ "$b" = 201 ]; then
+		result core-budget PASS "64x48 at 142857142 Hz: $b ms"
+	else
+		result core-budget FAIL "64x48 at 142857142 Hz: $b ms, want 201"
+	fi
+	check core-fault-never 120 $STRESS fault "$DEV_CORE" /sys/kernel/debug/zynqtag/$P_CORE never
+fi
+
+# --- a node without reset-gpios ---
+DBG_NR=/sys/kernel/debug/zynqtag/$P_NR
+if [ -z "$DEV_NR" ]; then
+	result noreset-late FAIL "no node for $P_NR"
+else
+	check noreset-late 120 $STRESS noreset "$DEV_NR" $DBG_NR late
+	n0=$(dmesg | grep -c "$P_NR: core .*device disabled")
+	check noreset-dead 120 $STRESS noreset "$DEV_NR" $DBG_NR dead
+	n1=$(dmesg | grep -c "$P_NR: core .*device disabled")
+	if [ $((n1 - n0)) = 1 ]; then
+		result noreset-dead-log PASS "one log line: $(dmesg | grep "$P_NR: core .*device disabled" | tail -n 1 | cut -c1-160)"
+	else
+		result noreset-dead-log FAIL "$((n1 - n0)) 'device disabled' lines"
+	fi
+	# a rebind brings a fresh device (the model is re-created)
+	echo $P_NR >$DRV/unbind && echo $P_NR >$DRV/bind
+	DEV_NR=$(wait_node $P_NR)
+	if [ -n "$DEV_NR" ] && [ "$(stat_of $P_NR dead)" = 0 ] &&
+		timeout 60 $STRESS check "$DEV_NR" 64 48 GREY 80 2 >$OUT/noreset-rebind.log 2>&1; then
+		result noreset-rebind PASS "rebound as $DEV_NR, frames correct"
+	else
+		result noreset-rebind FAIL "$(tail -n 2 $OUT/noreset-rebind.log 2>/dev/null | tr '\n' ' ')"
+	fi
+fi
+
+# --- contexts do not share a lock ---
+check closestall 120 $STRESS closestall "$DEV" "$DBG"
+
+# --- unbind with many contexts asleep in DQBUF ---
+rm -f /tmp/sleep.ready
+$STRESS sleepers "$DEV" 4 /tmp/sleep.ready >$OUT/unbind-sleepers.log 2>&1 &
+sp=$!
+i=0
+while [ ! -e /tmp/sleep.ready ] && [ $i -lt 300 ]; do sleep 0.1; i=$((i + 1)); done
+echo "$PDEV" >$DRV/unbind
+i=0
+while kill -0 $sp 2>/dev/null && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
+if kill -0 $sp 2>/dev/null; then
+	kill -9 $sp
+	src=timeout
+	pkill -9 -f "zt-stress sleepers" 2>/dev/null
+else
+	wait $sp
+	src=$?
+fi
+echo "$PDEV" >$DRV/bind
+DEV=$(wait_node)
+if [ "$src" = 0 ] && [ -n "$DEV" ]; then
+	result unbind-sleepers PASS "4 contexts woken by the unbind: $(grep -c woke $OUT/unbind-sleepers.log) woke"
+else
+	result unbind-sleepers FAIL "rc=$src (sleepers still asleep 10 s after the unbind?): $(tail -n 3 $OUT/unbind-sleepers.log | tr '\n' ' ')"
+fi
+
 # Nothing leaked by all of the above, every handle being closed now: the
 # driver's own objects (debugfs "live": devices are freed at the last close
 # after an unbind) and, for information, CMA (not exact: freed pages may sit
 # in per-cpu lists).
 live=$(tr '\n' ' ' </sys/kernel/debug/zynqtag/live)
-if [ "$live" = "devices 1 contexts 0 " ]; then
+if [ "$live" = "devices 3 contexts 0 " ]; then
 	result no-leak PASS "$live; CmaFree ${CMA0} -> $(cma_free) kB"
 else
-	result no-leak FAIL "$live (want devices 1 contexts 0)"
+	result no-leak FAIL "$live (want devices 3 contexts 0)"
 fi
+
+# the hooks get the node with a reset line alone
+for p in $P_NR $P_CORE; do [ -e $DRV/$p ] && echo $p >$DRV/unbind; done
 
 # --- hooks of other components: tests/vm/guest.d/*.sh ---
 export ZT_KERNEL=$K ZT_VIDEO=$DEV ZT_VIVID=$VIVID ZT_BIN=/opt/zt/bin ZT_MODULE=$MOD ZT_PDEV=$PDEV
@@ -205,15 +307,27 @@ for h in /zt/guest.d/*.sh; do
 		result "hook-$n" FAIL "rc=$rc ${d}s: $(tail -n 3 $OUT/hook-$n.log | tr '\n' ' ')"
 	fi
 	# a hook must leave the device loaded and bound
-	find_node zynqtag >/dev/null || { insmod $MOD 2>/dev/null; echo "$PDEV" >$DRV/bind 2>/dev/null; }
+	find_node zynqtag >/dev/null || { insmod $MOD $MODARGS 2>/dev/null; echo "$PDEV" >$DRV/bind 2>/dev/null; }
 done
 unset LD_LIBRARY_PATH
 
 # --- the kernel log: no oops, WARN or BUG ---
 dmesg >$OUT/dmesg-final.txt
-bad=$(grep -E 'WARNING:|BUG:|Oops|Unable to handle|Internal error|kernel BUG|list_del corruption|refcount_t:|use-after-free|blocked for more than|cut here|Kernel panic' $OUT/dmesg-final.txt | head -n 5)
+# What this kernel can report at all: KASAN, lockdep and DMA-API debugging
+# are only in the debug kernel (make vm-test KERNELS=debug); Debian's
+# kernels report only oopses, WARNs, BUGs, list corruption and hung tasks.
+can="oops/WARN/BUG"
+grep -q 'KernelAddressSanitizer initialized' $OUT/dmesg-final.txt && can="$can, KASAN"
+[ -e /proc/lockdep ] && can="$can, lockdep"
+[ -d /sys/kernel/debug/dma-api ] && can="$can, DMA-API debug"
+bad=$(grep -E 'WARNING:|BUG:|Oops|Unable to handle|Internal error|kernel BUG|list_del corruption|refcount_t:|use-after-free|blocked for more than|cut here|Kernel panic|possible recursive locking|possible circular locking|inconsistent lock state|suspicious RCU|DMA-API:|sleeping function called' $OUT/dmesg-final.txt | head -n 5)
+dmaerr=$(cat /sys/kernel/debug/dma-api/error_count 2>/dev/null)
+if [ -n "$dmaerr" ] && [ "$dmaerr" != 0 ]; then
+	bad="$bad DMA-API error_count $dmaerr"
+fi
+case "$can" in *KASAN*) ;; *) can="$can (no KASAN, lockdep or DMA-API debug in this kernel)" ;; esac
 if [ -z "$bad" ]; then
-	result dmesg PASS "no oops/WARN/BUG"
+	result dmesg PASS "nothing reported; this kernel reports: $can"
 else
 	result dmesg FAIL "$(echo "$bad" | tr '\n' ' ')"
 fi
