@@ -63,6 +63,10 @@ struct AccelConfig {
     // keep their index and the kernel does not remap them. >= in_flight.
     int import_slots = 8;
     int timeout_ms = 2000;  // every wait on the device or the worker
+    // V4L2: CPU-cached output planes (V4L2_MEMORY_FLAG_NON_COHERENT, synced
+    // by vb2 at each dequeue) when the driver allows cache hints (kernel
+    // 6.1+); false: uncached, write-combined planes.
+    bool cached_planes = true;
 };
 
 // A frame held in a dmabuf. The fd is not owned; it must stay open until the

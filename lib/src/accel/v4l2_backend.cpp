@@ -17,7 +17,18 @@
 //    a camera's buffer keeps its index and the kernel keeps its mapping.
 //  - CAPTURE queues allocate (MMAP) in_flight buffers, export every plane
 //    (EXPBUF) and map the exported dmabufs; Outputs read them between
-//    DMA_BUF_IOCTL_SYNC START and END.
+//    DMA_BUF_IOCTL_SYNC START and END. The planes are read by the CPU (the
+//    detector reads up to 16 MB of them per frame), so when the driver
+//    allows cache hints (V4L2_BUF_CAP_SUPPORTS_MMAP_CACHE_HINTS, kernel
+//    6.1+) they are allocated cached: REQBUFS with
+//    V4L2_MEMORY_FLAG_NON_COHERENT. vb2 then invalidates them for the CPU
+//    at DQBUF (vb2-dma-contig's dmabuf begin/end_cpu_access do nothing, so
+//    that invalidate is the one that counts); they are queued with
+//    V4L2_BUF_FLAG_NO_CACHE_CLEAN, since the CPU never writes them and
+//    has no dirty lines to clean. OUTPUT buffers stay coherent (written
+//    once, write-combined): an imported dmabuf is mapped once and not
+//    synced per job by vb2-dma-contig, so a cached one would need a clean
+//    the importer never does.
 // Every wait is a poll with the remaining timeout; the nodes are non-blocking.
 #include <fcntl.h>
 #include <poll.h>
@@ -107,7 +118,8 @@ class V4l2Backend final : public Backend {
         if (cfg.planes & kPlaneBlur)
             add_context(path, V4L2_PIX_FMT_GREY);
         const V4l2Node& n0 = ctx_[0].node;
-        description_ = "v4l2 " + path + " (" + n0.driver() + ", " + n0.bus_info() + ")";
+        description_ = "v4l2 " + path + " (" + n0.driver() + ", " + n0.bus_info() +
+                       (ctx_[0].cap_cached ? ", cached planes" : ", uncached planes") + ")";
 
         // The library's own input buffers, from a non-streaming context.
         alloc_ = V4l2Node(path);
@@ -317,6 +329,7 @@ class V4l2Backend final : public Backend {
         int cap_planes = 0;
         std::ptrdiff_t cap_bpl[2] = {0, 0};
         bool streaming = false;
+        bool cap_cached = false;  // CAPTURE buffers are CPU-cached (cache hints)
         CapBuf cap[kMaxSlots];
         bool done[kMaxSlots] = {};
         bool error[kMaxSlots] = {};
@@ -400,11 +413,20 @@ class V4l2Backend final : public Backend {
             import_slots_ = std::min(import_slots_, imports_count_);
         imports_count_ = import_slots_;
 
+        // Cached CAPTURE planes when the queue takes the hint (REQBUFS
+        // with count 0 reports the queue's capabilities).
+        rb = {};
+        rb.type = kCap;
+        rb.memory = V4L2_MEMORY_MMAP;
+        x.node.xioctl(VIDIOC_REQBUFS, &rb, "VIDIOC_REQBUFS(CAPTURE, MMAP, 0)");
+        const bool hints = (rb.capabilities & V4L2_BUF_CAP_SUPPORTS_MMAP_CACHE_HINTS) != 0;
         rb = {};
         rb.count = static_cast<uint32_t>(n);
         rb.type = kCap;
         rb.memory = V4L2_MEMORY_MMAP;
+        rb.flags = hints && cfg_.cached_planes ? V4L2_MEMORY_FLAG_NON_COHERENT : 0;
         x.node.xioctl(VIDIOC_REQBUFS, &rb, "VIDIOC_REQBUFS(CAPTURE, MMAP)");
+        x.cap_cached = (rb.flags & V4L2_MEMORY_FLAG_NON_COHERENT) != 0;
         if (rb.count < static_cast<uint32_t>(n))
             x.node.fail("VIDIOC_REQBUFS(CAPTURE, MMAP): got " + std::to_string(rb.count) +
                             " buffers, need " + std::to_string(n),
@@ -494,6 +516,9 @@ class V4l2Backend final : public Backend {
             b.index = static_cast<uint32_t>(slot);
             b.m.planes = pl;
             b.length = static_cast<uint32_t>(x.cap_planes);
+            // never written by the CPU: nothing to clean for the device
+            if (x.cap_cached)
+                b.flags = V4L2_BUF_FLAG_NO_CACHE_CLEAN;
             x.done[slot] = false;
             x.error[slot] = false;
             x.node.xioctl(VIDIOC_QBUF, &b, "VIDIOC_QBUF(CAPTURE)");
