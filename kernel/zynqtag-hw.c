@@ -163,7 +163,8 @@ int zt_hw_check_ident(struct zt_dev *zt)
 	zt_hw_write(zt, ZT_REG_WIDTH, 0);
 	zt_hw_write(zt, ZT_REG_HEIGHT, 0);
 	zt_hw_write(zt, ZT_REG_CTRL, ZT_REG_CTRL_AP_START);
-	if (!zt_hw_wait_idle(zt, ZT_RESET_IDLE_MS))
+	/* the core takes cycles; the model a work item: the base budget */
+	if (!zt_hw_wait_idle(zt, zt->variant->timeout_base_ms))
 		return dev_err_probe(zt->dev, -EIO,
 				     "core did not finish its identification run\n");
 	zt->ident = zt_hw_read(zt, ZT_REG_IDENT);

@@ -3,6 +3,7 @@
 # and unpacks what the VM bench needs, cached under build/vm/ (gitignored):
 #   build/vm/<series>/root/       image + headers (+ -common) unpacked
 #   build/vm/<series>/env.sh      the resolve.sh assignments
+#   build/vm/gst/root/            GStreamer's pinned packages (armhf), for the guest
 #   build/vm/userland/root/       the guest userland: every "guest" pin (armhf)
 # A second run with the same versions downloads nothing.
 #
@@ -66,6 +67,18 @@ if [ "$(cat "$out/userland/stamp" 2>/dev/null)" != "$stamp" ]; then
 	rm -rf "$out/userland"
 	unpack "$out/userland/root" "${uargs[@]}"
 	echo "$stamp" >"$out/userland/stamp"
+fi
+
+# --- GStreamer for the guest (the v4l2convert pipeline): every "gst" pin ---
+mapfile -t gargs < <(awk '$1 == "gst" { print $4 }' "$pins")
+if [ ${#gargs[@]} -gt 0 ]; then
+	download "${gargs[@]}"
+	gstamp=$(printf '%s\n' "${gargs[@]}" | while read -r p; do basename "$(debfile "$p")"; done | sha1sum | cut -c1-12)
+	if [ "$(cat "$out/gst/stamp" 2>/dev/null)" != "$gstamp" ]; then
+		rm -rf "$out/gst"
+		unpack "$out/gst/root" "${gargs[@]}"
+		echo "$gstamp" >"$out/gst/stamp"
+	fi
 fi
 
 # --- kernels ---

@@ -23,6 +23,16 @@ GUEST_PKGS=(busybox-static v4l-utils libdrm2)
 # guest binary loads (busybox is static; v4l-utils needs none of these).
 GUEST_SKIP='^(debconf|perl-base|dpkg|tar|gcc-1[0-9]-base|libcrypt1|libselinux1|libpcre2.*|libcap2|libzstd1|liblzma5|libbz2-1.0|zlib1g|libmd0|libacl1|libaudit.*|libdb5.3|libpam.*|libsystemd0|liblz4-1|libgcrypt20|libgpg-error0|libdrm-common|libcap-ng0|usrmerge|usr-is-merged|base-files|mawk|debianutils|coreutils|init-system-helpers)$'
 
+# GStreamer for the guest's v4l2convert pipeline: exactly the packages whose
+# files the pipeline loads (gst-launch-1.0; the coreelements, videotestsrc
+# and video4linux2 plugins; their libraries), found with readelf from those
+# binaries, not the packages' whole dependency closure (plugins-good alone
+# pulls in pulseaudio, soup, X11, ...). run.sh copies only those files.
+GST_SUITE=trixie
+GST_PKGS=(gstreamer1.0-tools libgstreamer1.0-0 gstreamer1.0-plugins-base
+	libgstreamer-plugins-base1.0-0 gstreamer1.0-plugins-good libglib2.0-0t64
+	liborc-0.4-0t64 libgudev-1.0-0 libatomic1 libpcre2-8-0 libffi8 libcap2)
+
 policy_ver() { # suite pkg:arch -> candidate version
 	zt_apt "$1" apt-cache policy "$2" | awk '$1 == "Candidate:" { print $2; exit }'
 }
@@ -75,6 +85,13 @@ guest() {
 		done
 }
 
+gst() {
+	local p
+	for p in "${GST_PKGS[@]}"; do
+		printf '%-12s %-8s %-9s %-44s %s\n' gst lib "$GST_SUITE" "$p:armhf" "$(policy_ver "$GST_SUITE" "$p:armhf")"
+	done
+}
+
 out=$here/pins.txt
 {
 	echo "# The exact Debian packages the VM bench uses; written by tests/vm/pin.sh"
@@ -83,6 +100,7 @@ out=$here/pins.txt
 	printf '# %-10s %-8s %-9s %-44s %s\n' group role suite package:arch version
 	for s in "${SERIES[@]}"; do kernel_series "$s"; done
 	guest
+	gst
 } >"$out.tmp"
 if grep -qE ' (\(none\))?$' "$out.tmp"; then
 	echo "pin.sh: some package has no candidate:" >&2

@@ -134,6 +134,18 @@ build_initramfs() { # series -> $d/initrd.gz
 	cp -a "$ir/usr/lib/ld-linux-armhf.so.3" "$ir/lib/"
 	ln -s ../usr/lib/arm-linux-gnueabihf "$ir/lib/arm-linux-gnueabihf"
 	cp "$u/usr/bin/v4l2-ctl" "$u/usr/bin/v4l2-compliance" "$ir/usr/bin/"
+	# GStreamer (the guest's v4l2convert pipeline): gst-launch-1.0, the three
+	# plugins it uses (GST_PLUGIN_SYSTEM_PATH=/usr/lib/gstreamer-1.0 in the
+	# guest) and the pinned packages' libraries
+	local g=$vm/gst/root gl=$vm/gst/root/usr/lib/arm-linux-gnueabihf pl
+	if [ -x "$g/usr/bin/gst-launch-1.0" ]; then
+		cp "$g/usr/bin/gst-launch-1.0" "$ir/usr/bin/"
+		mkdir -p "$ir/usr/lib/gstreamer-1.0"
+		for pl in coreelements videotestsrc video4linux2; do
+			cp "$gl/gstreamer-1.0/libgst$pl.so" "$ir/usr/lib/gstreamer-1.0/"
+		done
+		find "$gl" -maxdepth 1 -name 'lib*.so*' -exec cp -a {} "$ir/usr/lib/arm-linux-gnueabihf/" \;
+	fi
 	# kernel modules: the closure of what the tests load, decompressed
 	local m
 	while read -r m; do
@@ -246,6 +258,27 @@ for k in "$@"; do
 		fi
 	done < <(cat "$d/results/pipelines" 2>/dev/null)
 	[ -s "$d/results/pipelines" ] || echo "RESULT pipeline FAIL no pipeline output came back" >>"$res"
+
+	# GStreamer's v4l2convert (GREY in, GREY out: the blurred frame) against
+	# the CPU backend, frame by frame, on the frames videotestsrc made
+	if read -r _ gw gh gsig gn <"$d/results/gst" 2>/dev/null; then
+		gs=$(printf '%d.%02d' $((gsig / 100)) $((gsig % 100)))
+		fsz=$((gw * gh)) gok=0
+		mkdir -p "$d/results/ref-gst"
+		for ((i = 0; i < gn; i++)); do
+			f=$d/results/ref-gst/frame$i
+			dd if="$d/results/gst-in.raw" of="$f.raw" bs=$fsz skip=$i count=1 status=none
+			dd if="$d/results/gst-out.raw" of="$f.out" bs=$fsz skip=$i count=1 status=none
+			"$planes_tool" --raw --gray-raw ${gw}x${gh} --sigma "$gs" --out "$d/results/ref-gst" "$f.raw" \
+				>"$f.log" 2>&1 && [ -s "$f.out" ] && cmp -s "$d/results/ref-gst/frame$i.blur.raw" "$f.out" &&
+				gok=$((gok + 1))
+		done
+		if [ "$gok" = "$gn" ] && [ "$gn" -gt 0 ]; then
+			echo "RESULT gst-v4l2convert PASS ${gw}x${gh} GRAY8 sigma $gs: $gn frames identical to the CPU backend" >>"$res"
+		else
+			echo "RESULT gst-v4l2convert FAIL ${gw}x${gh} sigma $gs: $gok of $gn frames identical to the CPU backend" >>"$res"
+		fi
+	fi
 
 	sed 's/^/  /' "$res"
 	np=$(grep -c '^RESULT [^ ]* PASS' "$res")

@@ -198,6 +198,11 @@ else
 fi
 PDEV=$(basename "$(readlink -f /sys/class/video4linux/${DEV#/dev/}/device)")
 
+# the nodes may have new numbers after the reloads
+DEV=$(wait_node)
+DEV_NR=$(wait_node $P_NR)
+DEV_CORE=$(wait_node $P_CORE)
+
 # --- the real-core path (zynqtag,fpga-core-1.0 backed by the model) ---
 # probe: reset pulse, identification run, IDENT/VERSION, the clock rate
 # checked against assigned-clock-rates; frames through the core's path;
@@ -290,6 +295,32 @@ fi
 
 # the hooks get the node with a reset line alone
 for p in $P_NR $P_CORE; do [ -e $DRV/$p ] && echo $p >$DRV/unbind; done
+
+# --- GStreamer: v4l2convert drives the device (GREY to GREY, the blur) ---
+# Debian's gst-launch-1.0 and v4l2 plugin, nothing of ours: videotestsrc's
+# frames go through v4l2convert (passthrough off: the caps are the same on
+# both sides) with the sigma set by extra-controls; the input frames are
+# kept (tee) and the host compares the output with the CPU backend.
+if [ -x /usr/bin/gst-launch-1.0 ]; then
+	export GST_PLUGIN_SYSTEM_PATH=/usr/lib/gstreamer-1.0 GST_REGISTRY=/tmp/gst-registry.bin HOME=/tmp
+	GW=640 GH=480 GSIG=150 GN=3
+	timeout 300 gst-launch-1.0 -q \
+		videotestsrc num-buffers=$GN pattern=circular ! video/x-raw,format=GRAY8,width=$GW,height=$GH,framerate=30/1 ! \
+		tee name=t ! queue ! filesink location=$OUT/gst-in.raw \
+		t. ! queue ! v4l2convert disable-passthrough=true extra-controls="c,blur_sigma_1_100_pixel=$GSIG" ! \
+		video/x-raw,format=GRAY8,width=$GW,height=$GH ! filesink location=$OUT/gst-out.raw >$OUT/gst.log 2>&1
+	rc=$?
+	osz=$(wc -c <$OUT/gst-out.raw 2>/dev/null || echo 0)
+	if [ $rc -eq 0 ] && [ "$osz" = $((GW * GH * GN)) ]; then
+		echo "GST $GW $GH $GSIG $GN" >$OUT/gst
+		result gst-run PASS "gst-launch-1.0 ... v4l2convert ...: $GN frames, $osz bytes (compared on the host)"
+	else
+		result gst-run FAIL "rc=$rc, $osz bytes: $(grep -v '^$' $OUT/gst.log | tail -n 3 | tr '\n' ' ')"
+	fi
+	unset GST_PLUGIN_SYSTEM_PATH GST_REGISTRY
+else
+	result gst-run FAIL "no gst-launch-1.0 in the guest (tests/vm/fetch.sh fetches GStreamer)"
+fi
 
 # --- hooks of other components: tests/vm/guest.d/*.sh ---
 export ZT_KERNEL=$K ZT_VIDEO=$DEV ZT_VIVID=$VIVID ZT_BIN=/opt/zt/bin ZT_MODULE=$MOD ZT_PDEV=$PDEV
