@@ -150,23 +150,26 @@ int zt_hw_reset(struct zt_dev *zt)
 
 /*
  * Identifies the core (with its clock running and the core idle): IDENT
- * and VERSION are output arguments of the HLS top, written by every run,
- * so one refused run (width 0: no memory is touched, ap_done within a few
- * cycles) is started first; interrupts are off (IER/GIE are programmed
- * after this). A different IDENT is not a zynqtag core; a different
- * major version has a register map this driver does not know.
+ * and VERSION are output arguments of the HLS top, written by every run
+ * and 0 after a reset until the first (regs.h). If IDENT reads 0, one
+ * refused run (width 0: no memory is touched, ap_done within a few
+ * cycles) makes the core write them; interrupts are off (IER/GIE are
+ * programmed after this). A different IDENT is not a zynqtag core; a
+ * different major version has a register map this driver does not know.
  */
 int zt_hw_check_ident(struct zt_dev *zt)
 {
-	zt_hw_write(zt, ZT_REG_IER, 0);
-	zt_hw_write(zt, ZT_REG_GIE, 0);
-	zt_hw_write(zt, ZT_REG_WIDTH, 0);
-	zt_hw_write(zt, ZT_REG_HEIGHT, 0);
-	zt_hw_write(zt, ZT_REG_CTRL, ZT_REG_CTRL_AP_START);
-	/* the core takes cycles; the model a work item: the base budget */
-	if (!zt_hw_wait_idle(zt, zt->variant->timeout_base_ms))
-		return dev_err_probe(zt->dev, -EIO,
-				     "core did not finish its identification run\n");
+	if (!zt_hw_read(zt, ZT_REG_IDENT)) {
+		zt_hw_write(zt, ZT_REG_IER, 0);
+		zt_hw_write(zt, ZT_REG_GIE, 0);
+		zt_hw_write(zt, ZT_REG_WIDTH, 0);
+		zt_hw_write(zt, ZT_REG_HEIGHT, 0);
+		zt_hw_write(zt, ZT_REG_CTRL, ZT_REG_CTRL_AP_START);
+		/* the core takes cycles; the model a work item: base budget */
+		if (!zt_hw_wait_idle(zt, zt->variant->timeout_base_ms))
+			return dev_err_probe(zt->dev, -EIO,
+					     "core did not finish its identification run\n");
+	}
 	zt->ident = zt_hw_read(zt, ZT_REG_IDENT);
 	zt->version = zt_hw_read(zt, ZT_REG_VERSION);
 	/* clear-on-read valid flags of the two outputs */
