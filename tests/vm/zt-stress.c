@@ -596,12 +596,28 @@ static int run_hold(const char *dev, const char *ready)
 		if (i > 100000)
 			break;
 	}
-	/* the device went away under us: an ioctl must fail with ENODEV */
+	/*
+	 * The device went away under us: the first failure is EIO (remove()
+	 * errors the queues to wake waiters) or ENODEV (already unregistered);
+	 * once it is unregistered every ioctl fails with ENODEV.
+	 */
 	printf("hold: stopped after %d frames, errno %d (%s)\n", i, err,
 	       strerror(err));
-	zq_stream(&q, 0);
+	if (err != ENODEV && err != EIO) {
+		zq_close(&q);
+		return 1;
+	}
+	for (i = 0; i < 100; i++) {
+		struct v4l2_capability cap;
+
+		if (xioctl(q.fd, VIDIOC_QUERYCAP, &cap) && errno == ENODEV)
+			break;
+		usleep(50000);
+	}
+	printf("hold: QUERYCAP %s after %d ms\n", i < 100 ? "ENODEV" : "still answering",
+	       i * 50);
 	zq_close(&q);
-	return err == ENODEV ? 0 : 1;
+	return i < 100 ? 0 : 1;
 }
 
 static int write_file(const char *dir, const char *name, const char *val)

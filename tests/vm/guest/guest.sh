@@ -177,7 +177,7 @@ fi
 echo "$PDEV" >$DRV/bind
 DEV=$(wait_node)
 if [ "$hrc" = 0 ] && [ -n "$DEV" ] && timeout 60 $STRESS check "$DEV" 64 48 ZTMT 80 3 >>$OUT/unbind-hold.log 2>&1; then
-	result unbind-rebind PASS "open handle got ENODEV, rebound as $DEV"
+	result unbind-rebind PASS "open handle got $(sed -n 's/.*errno [0-9]* (\(.*\))/\1/p' $OUT/unbind-hold.log | head -n 1), then ENODEV; rebound as $DEV"
 else
 	result unbind-rebind FAIL "hold rc=$hrc dev=$DEV: $(tail -n 3 $OUT/unbind-hold.log | tr '\n' ' ')"
 fi
@@ -256,6 +256,10 @@ fi
 
 # --- contexts do not share a lock ---
 check closestall 120 $STRESS closestall "$DEV" "$DBG"
+
+# --- CPU-cached CAPTURE planes: vb2's syncs cost, frames right both ways ---
+check cachecost 300 $STRESS cachecost "$DEV" 320 240 8 3 &&
+	result cachecost-figures PASS "$(grep -v '^$' $OUT/cachecost.log | tr -s ' ' | tr '\n' ';')"
 
 # --- unbind with many contexts asleep in DQBUF ---
 rm -f /tmp/sleep.ready
