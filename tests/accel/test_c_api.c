@@ -43,7 +43,7 @@ int main(void)
 	CHECK(zt_accel_backend(acc) == ZT_BACKEND_CPU);
 	CHECK(strcmp(zt_accel_description(acc), "cpu") == 0);
 
-	memset(&out, 0, sizeof out);
+	zt_planes_out_init(&out);
 	out.blur = &blur[0][0];
 	out.blur_stride = W;
 	out.mag = &mag[0][0];
@@ -64,6 +64,7 @@ int main(void)
 	for (i = 0; i < 2; i++) {
 		CHECK(zt_accel_dequeue(acc, -1, &o) == ZT_OK);
 		CHECK(zt_output_cookie(o) == (uint64_t)(40 + i));
+		zt_planes_init(&p);
 		CHECK(zt_output_planes(o, &p) == ZT_OK);
 		CHECK(p.width == W && p.height == H);
 		CHECK(zt_output_fd(o, ZT_PLANE_MAG) == -1);
@@ -83,8 +84,7 @@ int main(void)
 	CHECK(strstr(zt_last_error(), "fstat") != NULL && zt_last_errno() == 9 /* EBADF */);
 	CHECK(zt_accel_process(NULL, &frame[0][0], W, &out) == ZT_ERR_INVALID);
 
-	memset(&st, 0, sizeof st);
-	st.struct_size = sizeof st;
+	zt_accel_stats_init(&st);
 	CHECK(zt_accel_stats_get(acc, &st) == ZT_OK);
 	CHECK(st.frames == 3 && st.copied_inputs == 2);
 	zt_accel_close(acc);

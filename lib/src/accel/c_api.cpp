@@ -11,6 +11,8 @@
 #include <zynqtag/accel.hpp>
 #include <zynqtag/error.hpp>
 
+#include "c_api.hpp"
+
 struct zt_output {
     zt::Output out;
     zt_accel* owner = nullptr;
@@ -22,78 +24,23 @@ struct zt_accel {
     std::vector<zt_output> outputs;  // one per slot, so dequeue allocates nothing
 };
 
-namespace {
-
-thread_local std::string g_error;
-thread_local int g_errno = 0;
-
-zt_status fail(zt_status s, const char* what, int err) {
-    try {
-        g_error = what;
-    } catch (...) {
-    }
-    g_errno = err;
-    return s;
-}
-
-template <class F>
-zt_status guard(F&& f) {
-    try {
-        f();
-        g_errno = 0;
-        return ZT_OK;
-    } catch (const zt::Timeout& e) {
-        return fail(ZT_ERR_TIMEOUT, e.what(), e.error_code());
-    } catch (const zt::InvalidArgument& e) {
-        return fail(ZT_ERR_INVALID, e.what(), e.error_code());
-    } catch (const zt::DeviceError& e) {
-        return fail(ZT_ERR_DEVICE, e.what(), e.error_code());
-    } catch (const zt::IoError& e) {
-        return fail(ZT_ERR_IO, e.what(), e.error_code());
-    } catch (const zt::Error& e) {
-        return fail(ZT_ERR_DEVICE, e.what(), e.error_code());
-    } catch (const std::bad_alloc&) {
-        return fail(ZT_ERR_NOMEM, "out of memory", ENOMEM);
-    } catch (const std::exception& e) {
-        return fail(ZT_ERR_INTERNAL, e.what(), 0);
-    } catch (...) {
-        return fail(ZT_ERR_INTERNAL, "unknown exception", 0);
-    }
-}
-
-zt_status null_arg(const char* fn) {
-    return fail(ZT_ERR_INVALID, (std::string(fn) + ": NULL argument").c_str(), EINVAL);
-}
-
-}  // namespace
+using zt::capi::fail;
+using zt::capi::guard;
+using zt::capi::null_arg;
+using zt::capi::read_struct;
+using zt::capi::write_struct;
 
 extern "C" {
 
-void zt_accel_config_init(zt_accel_config* c) {
-    if (!c)
-        return;
-    const zt::AccelConfig d;
-    std::memset(c, 0, sizeof *c);
-    c->struct_size = sizeof *c;
-    c->backend = ZT_BACKEND_AUTO;
-    c->device = nullptr;
-    c->width = d.width;
-    c->height = d.height;
-    c->in_stride = d.in_stride;
-    c->sigma_centi = d.sigma_centi;
-    c->planes = d.planes;
-    c->in_flight = d.in_flight;
-    c->timeout_ms = d.timeout_ms;
-}
-
-zt_status zt_accel_open(const zt_accel_config* c, zt_accel** accel) {
-    if (!c || !accel)
+zt_status zt_accel_open(const zt_accel_config* config, zt_accel** accel) {
+    if (!config || !accel)
         return null_arg("zt_accel_open");
     *accel = nullptr;
-    if (c->struct_size < sizeof(zt_accel_config))
-        return fail(ZT_ERR_INVALID, "zt_accel_open: config not initialized by zt_accel_config_init",
-                    EINVAL);
     return guard([&] {
+        zt_accel_config full;
+        zt_accel_config_init(&full);
+        read_struct(config, full, "zt_accel_open", "zt_accel_config");
+        const zt_accel_config* c = &full;
         zt::AccelConfig cfg;
         switch (c->backend) {
             case ZT_BACKEND_AUTO:
@@ -151,10 +98,14 @@ static zt::GrayView frame_view(const zt_accel* a, const uint8_t* frame, ptrdiff_
 }
 
 zt_status zt_accel_process(zt_accel* a, const uint8_t* frame, ptrdiff_t stride,
-                           const zt_planes_out* out) {
-    if (!a || !frame || !out)
+                           const zt_planes_out* planes_out) {
+    if (!a || !frame || !planes_out)
         return null_arg("zt_accel_process");
     return guard([&] {
+        zt_planes_out full;
+        zt_planes_out_init(&full);
+        read_struct(planes_out, full, "zt_accel_process", "zt_planes_out");
+        const zt_planes_out* out = &full;
         const auto& cfg = a->acc->config();
         zt::PlanesOut o;
         if (out->blur)
@@ -220,33 +171,38 @@ int zt_accel_poll_fd(const zt_accel* a) {
 zt_status zt_accel_stats_get(const zt_accel* a, zt_accel_stats* s) {
     if (!a || !s)
         return null_arg("zt_accel_stats_get");
-    if (s->struct_size < sizeof(zt_accel_stats))
-        return fail(ZT_ERR_INVALID, "zt_accel_stats_get: set struct_size = sizeof(zt_accel_stats)",
-                    EINVAL);
-    const zt::AccelStats st = a->acc->stats();
-    s->frames = st.frames;
-    s->copied_inputs = st.copied_inputs;
-    s->zero_copy_inputs = st.zero_copy_inputs;
-    s->import_fallbacks = st.import_fallbacks;
-    s->frame_errors = st.frame_errors;
-    s->import_cache_misses = st.import_cache_misses;
-    return ZT_OK;
+    return guard([&] {
+        const zt::AccelStats st = a->acc->stats();
+        zt_accel_stats full;
+        zt_accel_stats_init(&full);
+        full.frames = st.frames;
+        full.copied_inputs = st.copied_inputs;
+        full.zero_copy_inputs = st.zero_copy_inputs;
+        full.import_fallbacks = st.import_fallbacks;
+        full.frame_errors = st.frame_errors;
+        full.import_cache_misses = st.import_cache_misses;
+        write_struct(s, full, "zt_accel_stats_get", "zt_accel_stats");
+    });
 }
 
 zt_status zt_output_planes(const zt_output* o, zt_planes* p) {
     if (!o || !p || !o->in_use)
         return null_arg("zt_output_planes");
-    const zt::PlanesIn& in = o->out.planes();
-    const auto& cfg = o->owner->acc->config();
-    p->blur = in.blur.data;
-    p->blur_stride = in.blur.stride;
-    p->mag = in.mag.data;
-    p->mag_stride = in.mag.stride;
-    p->theta = in.theta.data;
-    p->theta_stride = in.theta.stride;
-    p->width = cfg.width;
-    p->height = cfg.height;
-    return ZT_OK;
+    return guard([&] {
+        const zt::PlanesIn& in = o->out.planes();
+        const auto& cfg = o->owner->acc->config();
+        zt_planes full;
+        zt_planes_init(&full);
+        full.blur = in.blur.data;
+        full.blur_stride = in.blur.stride;
+        full.mag = in.mag.data;
+        full.mag_stride = in.mag.stride;
+        full.theta = in.theta.data;
+        full.theta_stride = in.theta.stride;
+        full.width = cfg.width;
+        full.height = cfg.height;
+        write_struct(p, full, "zt_output_planes", "zt_planes");
+    });
 }
 
 int zt_output_fd(const zt_output* o, unsigned plane) {
@@ -269,10 +225,10 @@ void zt_output_release(zt_output* o) {
 }
 
 const char* zt_last_error(void) {
-    return g_error.c_str();
+    return zt::capi::g_error.c_str();
 }
 int zt_last_errno(void) {
-    return g_errno;
+    return zt::capi::g_errno;
 }
 
 const char* zt_status_str(zt_status s) {

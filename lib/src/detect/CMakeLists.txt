@@ -16,7 +16,8 @@ target_sources(zynqtag PRIVATE
   reconcile.cpp
   geometry.cpp
   family.cpp
-  workers.cpp)
+  workers.cpp
+  c_api.cpp)
 
 find_path(ZT_APRILTAG_INCLUDE apriltag.h PATHS /usr/include/apriltag NO_CMAKE_FIND_ROOT_PATH NO_DEFAULT_PATH)
 if(ZT_CROSS_ARMHF)

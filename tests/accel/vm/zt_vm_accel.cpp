@@ -300,7 +300,8 @@ void check_c_api() {
     zt::PlaneSet want, got;
     cpu_planes(frame.view(), cfg.sigma_centi, zt::kPlanesAll, want);
     got.resize(320, 240);
-    zt_planes_out out{};
+    zt_planes_out out;
+    zt_planes_out_init(&out);
     out.blur = got.blur.data();
     out.blur_stride = got.blur.stride();
     out.mag = got.mag.data();
@@ -311,7 +312,8 @@ void check_c_api() {
     const zt_status s2 = zt_accel_queue(acc, frame.data(), frame.stride(), 7);
     zt_output* o = nullptr;
     const zt_status s3 = zt_accel_dequeue(acc, -1, &o);
-    zt_planes p{};
+    zt_planes p;
+    zt_planes_init(&p);
     long d = -1;
     int fd = -1;
     if (s3 == ZT_OK && zt_output_planes(o, &p) == ZT_OK) {

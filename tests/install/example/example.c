@@ -25,7 +25,7 @@ int main(void)
 		printf("FAIL: %s\n", zt_last_error());
 		return 1;
 	}
-	memset(&out, 0, sizeof out);
+	zt_planes_out_init(&out);
 	out.mag = &mag[0][0];
 	out.mag_stride = sizeof mag[0];
 	out.theta = &theta[0][0];
