@@ -3,6 +3,9 @@
 # part of make test's set-up) over UDP from an image sequence, from a video
 # file, and over a serial pseudo-terminal (socat); unit tests of the encoder
 # and the frame conversions; the configuration file's errors.
+# the VM bench's UDP receiver (armhf, in the guest; tests/vm/guest.d/track.sh)
+add_executable(zt-udp-recv udp_recv.c)
+target_compile_options(zt-udp-recv PRIVATE -std=c99 -Wall -Wextra -Werror)
 if(ZT_CROSS_ARMHF)
   return()
 endif()

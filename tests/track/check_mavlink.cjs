@@ -40,8 +40,9 @@ const mode = args.mode || 'udp';
 const bin = args.bin;
 const work = args.work;
 const nm = args['node-modules'];
-if (!bin || !work || !nm) {
-  console.error('usage: check_mavlink.cjs --mode udp|serial|video --bin DIR --work DIR --node-modules DIR');
+if (!nm || (mode === 'vm' ? !(args.capture && args.json && args.truth) : !(bin && work))) {
+  console.error('usage: check_mavlink.cjs --mode udp|serial|video --bin DIR --work DIR --node-modules DIR\n' +
+    '       check_mavlink.cjs --mode vm --capture UDP.bin --json TRACK.jsonl --truth DIR --node-modules DIR');
   process.exit(2);
 }
 let mavlink;
@@ -71,9 +72,10 @@ for (let k = 0; k < 10; k++) {
   poses.push([0.12 - 0.2 * s, -0.08 + 0.12 * s, 2.2 - 1.5 * s, 12 - 20 * s, -10 + 25 * s, 30 - 50 * s]);
 }
 poses.splice(5, 0, null);  // frame 5: the tag is out of view (tracking lost, found in frame 6)
+const truth = [];
+if (mode !== 'vm') {
 fs.rmSync(work, { recursive: true, force: true });
 fs.mkdirSync(work, { recursive: true });
-const truth = [];
 poses.forEach((p, i) => {
   const name = path.join(work, `frame-${String(i).padStart(3, '0')}`);
   const tag = p ? `tag36h11,3,${SIZE},${p.join(',')}` : `tag36h11,3,${SIZE},4,0,1`;
@@ -84,10 +86,11 @@ poses.forEach((p, i) => {
   const t = JSON.parse(fs.readFileSync(`${name}.json`, 'utf8')).tags[0];
   truth.push(t.in_image && !t.occluded ? t : null);
 });
+}
 const inView = truth.filter((t) => t).length;
 
 // ---- run zynqtag-track ---------------------------------------------------------
-const jsonOut = path.join(work, 'track.jsonl');
+const jsonOut = mode === 'vm' ? args.json : path.join(work, 'track.jsonl');
 function trackArgs(link, source) {
   return ['--source', source, '--camera', CAM.join(','), '--tag-size', String(SIZE),
     '--mavlink', link, '--json', jsonOut, '--stats', '0'];
@@ -142,17 +145,44 @@ function parse(chunks, datagrams) {
   });
 }
 
+// the VM bench's capture (zt-udp-recv records: u32 length, u64 receive time, bytes)
+function fromCapture(file) {
+  const b = fs.readFileSync(file);
+  const chunks = [], times = [];
+  for (let o = 0; o + 12 <= b.length;) {
+    const n = b.readUInt32LE(o);
+    times.push(Number(b.readBigUInt64LE(o + 4)));
+    chunks.push(b.subarray(o + 12, o + 12 + n));
+    o += 12 + n;
+  }
+  return { res: { code: 0, err: '' }, chunks, times, datagrams: true };
+}
+
 (async () => {
-  let source = path.join(work, 'frame-%03d.pgm');
+  let source = mode === 'vm' ? null : path.join(work, 'frame-%03d.pgm');
   if (mode === 'video') {
     source = path.join(work, 'flight.avi');
     const r = spawnSync(path.join(bin, 'zt-track-make-video'), [source, '10', path.join(work, 'frame-%03d.pgm')], { encoding: 'utf8' });
     if (r.status !== 0) { console.error(`zt-track-make-video failed: ${r.stderr}`); process.exit(1); }
   }
-  const got = mode === 'serial' ? await viaSerial(source) : await viaUdp(source);
+  const got = mode === 'vm' ? fromCapture(args.capture) : mode === 'serial' ? await viaSerial(source) : await viaUdp(source);
+  // vm: the loop plays a few scenes in turn; a message belongs to the scene whose
+  // distance is nearest (the scenes are 0.5 m and more apart)
+  const scenes = mode === 'vm' ? fs.readdirSync(args.truth).filter((n) => /^truth-.*\.json$/.test(n)).sort()
+    .map((n) => JSON.parse(fs.readFileSync(path.join(args.truth, n), 'utf8')).tags[0]) : [];
+  const sceneSeen = scenes.map(() => 0);
+  const truthOf = (frame, dist) => {
+    if (mode !== 'vm') return truth[frame];
+    let best = 0;
+    scenes.forEach((t, i) => { if (Math.abs(Math.hypot(...t.pose.t) - dist) < Math.abs(Math.hypot(...scenes[best].pose.t) - dist)) best = i; });
+    sceneSeen[best]++;
+    return scenes[best];
+  };
   check(got.res.code === 0, `zynqtag-track exited ${got.res.code}: ${got.res.err}`);
   const frames = fs.readFileSync(jsonOut, 'utf8').trim().split('\n').map((l) => JSON.parse(l)).filter((o) => o.image);
-  check(frames.length === poses.length, `JSON lines for ${frames.length} frames, expected ${poses.length}`);
+  if (mode !== 'vm') check(frames.length === poses.length, `JSON lines for ${frames.length} frames, expected ${poses.length}`);
+  const withTarget = mode === 'vm' ? frames.filter((f) => f.mavlink && f.mavlink.landing_target).length : inView;
+  if (mode === 'vm') check(withTarget >= 10, `only ${withTarget} frames with the tag (of ${frames.length})`);
   const byTime = new Map(frames.map((f) => [String(f.capture_us), f]));
 
   const { packets, crcErrors, invalid } = await parse(got.chunks, got.datagrams);
@@ -184,8 +214,8 @@ function parse(chunks, datagrams) {
     else if (h.msgid === 102) vpes.push(msg);
   });
   check(counts[0] >= 1, 'at least one HEARTBEAT');
-  check(lts.length === inView, `${lts.length} LANDING_TARGET for ${inView} frames with the tag`);
-  check(vpes.length === inView, `${vpes.length} VISION_POSITION_ESTIMATE for ${inView} frames with the tag`);
+  check(lts.length === withTarget, `${lts.length} LANDING_TARGET for ${withTarget} frames with the tag`);
+  check(vpes.length === withTarget, `${vpes.length} VISION_POSITION_ESTIMATE for ${withTarget} frames with the tag`);
 
   let worst = { d: 0, ax: 0, ay: 0, pos: 0, q: 0, vpos: 0, vang: 0 };
   const matM = (a, b) => [0, 1, 2].flatMap((i) => [0, 1, 2].map((j) => a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j]));
@@ -195,7 +225,7 @@ function parse(chunks, datagrams) {
   lts.forEach((m, k) => {
     const f = byTime.get(String(m.timeUsec));
     if (!f) { check(false, `LANDING_TARGET ${k}: time_usec ${m.timeUsec} is no frame's capture time`); return; }
-    const t = truth[f.frame];
+    const t = truthOf(f.frame, m.distance);
     if (!t) { check(false, `LANDING_TARGET for frame ${f.frame}, where the tag is not in view`); return; }
     const [x, y, z] = t.pose.t;
     const d = Math.hypot(x, y, z);
@@ -219,8 +249,9 @@ function parse(chunks, datagrams) {
   });
   vpes.forEach((m, k) => {
     const f = byTime.get(String(m.usec));
-    if (!f || !truth[f.frame]) { check(false, `VISION_POSITION_ESTIMATE ${k}: usec ${m.usec} is no frame with the tag`); return; }
-    const t = truth[f.frame];
+    const lt = f && f.mavlink.landing_target;
+    const t = f && lt && truthOf(f.frame, lt.distance);
+    if (!t) { check(false, `VISION_POSITION_ESTIMATE ${k}: usec ${m.usec} is no frame with the tag`); return; }
     const c = t.camera_pose.t;
     const ned = [-c[1], c[0], c[2]];
     const d = Math.hypot(...t.pose.t);
@@ -234,11 +265,25 @@ function parse(chunks, datagrams) {
     check(ea < 0.5, `frame ${f.frame}: VPE attitude ${m.roll},${m.pitch},${m.yaw} vs ${roll},${pitch},${yaw}`);
     const diag = [0, 6, 11, 15, 18, 20].map((i) => m.covariance[i]);
     check(diag.every((v) => v > 0 && Number.isFinite(v)), `frame ${f.frame}: covariance diagonal ${diag}`);
-    check(m.resetCounter === (f.frame > 5 ? 1 : 0), `frame ${f.frame}: reset_counter ${m.resetCounter}`);
+    if (mode !== 'vm') check(m.resetCounter === (f.frame > 5 ? 1 : 0), `frame ${f.frame}: reset_counter ${m.resetCounter}`);
   });
   console.log(`mode ${mode}: ${packets.length} packets (${counts[0]} HEARTBEAT, ${counts[149]} LANDING_TARGET, ${counts[102]} VISION_POSITION_ESTIMATE); ` +
     `worst: distance ${(100 * worst.d).toFixed(3)} %, angle_x ${worst.ax.toFixed(4)} deg, angle_y ${worst.ay.toFixed(4)} deg, ` +
     `body position ${(100 * worst.pos).toFixed(3)} % of distance, q ${worst.q.toFixed(3)} deg; VPE position ${(100 * worst.vpos).toFixed(3)} %, attitude ${worst.vang.toFixed(3)} deg`);
+  if (mode === 'vm') {
+    sceneSeen.forEach((n, i) => check(n > 0, `scene ${i} never seen`));
+    // latency: capture timestamp (time_usec) to the datagram's arrival, both CLOCK_MONOTONIC in the guest
+    const lat = [];
+    packets.forEach((p, i) => {
+      if (p.header.msgid !== 149) return;
+      const m = p.protocol.data(p.payload, REGISTRY[149]);
+      lat.push((got.times[i] - Number(m.timeUsec)) / 1000);
+    });
+    lat.sort((a, b) => a - b);
+    const stats = fs.readFileSync(jsonOut, 'utf8').trim().split('\n').map((l) => JSON.parse(l)).filter((o) => o.stats && o.stats.final)[0];
+    if (lat.length) console.log(`latency capture->received (ms): min ${lat[0].toFixed(1)}, median ${lat[lat.length >> 1].toFixed(1)}, max ${lat[lat.length - 1].toFixed(1)} over ${lat.length} LANDING_TARGET`);
+    if (stats) console.log(`zynqtag-track: ${stats.stats.processed} frames in ${stats.stats.seconds.toFixed(1)} s, ${stats.stats.fps.toFixed(2)} fps, dropped ${stats.stats.dropped}; backend ${stats.stats.backend}; capture_send mean ${stats.stats.latency_ms.capture_send.mean.toFixed(1)} ms`);
+  }
   console.log(`${passed} passed, ${failed} failed`);
   process.exit(failed ? 1 : 0);
 })();

@@ -164,6 +164,12 @@ build_initramfs() { # series -> $d/initrd.gz
 	cp "$here/guest/init" "$ir/init"
 	cp "$here/guest/guest.sh" "$ir/zt/guest.sh"
 	cp "$here"/guest.d/*.sh "$ir/zt/guest.d/" 2>/dev/null || true
+	# what the hooks' host sides prepared (guest.d/NAME.host prepare): /zt/data/NAME
+	for h in "$here"/guest.d/*.host; do
+		[ -x "$h" ] || continue
+		mkdir -p "$ir/zt/data/$(basename "$h" .host)"
+		cp -a "$vm/hostdata/$(basename "$h" .host)/." "$ir/zt/data/$(basename "$h" .host)/"
+	done
 	# the armhf build of lib/ and tools/ for the hooks
 	local arm=$top/build-armhf
 	if [ -d "$arm/bin" ]; then
@@ -180,6 +186,17 @@ for k in "$@"; do
 	awk -v g="kernel-$k" '$1 == g { printf "  %-44s %s\n", $4, $5 }' "$here/pins.txt"
 done
 awk '$1 == "guest" && $4 ~ /^(v4l-utils|libc6|busybox-static):/ { printf "  %-44s %s (guest, %s)\n", $4, $5, $3 }' "$here/pins.txt"
+
+# The hooks' host sides (guest.d/NAME.host): `prepare DIR` before the
+# initramfs is built (DIR lands in the guest as /zt/data/NAME), `check
+# RESULTS DIR` after each kernel's run (prints RESULT lines).
+for h in "$here"/guest.d/*.host; do
+	[ -x "$h" ] || continue
+	n=$(basename "$h" .host)
+	rm -rf "$vm/hostdata/$n" && mkdir -p "$vm/hostdata/$n"
+	"$h" prepare "$vm/hostdata/$n" >"$vm/hostdata/$n.log" 2>&1 ||
+		die "$h prepare failed: $(tail -n 3 "$vm/hostdata/$n.log")"
+done
 
 summary=()
 fail=0
@@ -258,6 +275,13 @@ for k in "$@"; do
 		fi
 	done < <(cat "$d/results/pipelines" 2>/dev/null)
 	[ -s "$d/results/pipelines" ] || echo "RESULT pipeline FAIL no pipeline output came back" >>"$res"
+	for h in "$here"/guest.d/*.host; do
+		[ -x "$h" ] || continue
+		n=$(basename "$h" .host)
+		"$h" check "$d/results" "$vm/hostdata/$n" >"$d/results/host-$n.out" 2>"$d/results/host-$n.log" ||
+			echo "RESULT host-$n FAIL rc=$?: $(tail -n 2 "$d/results/host-$n.log" | tr '\n' ' ')" >>"$res"
+		grep '^RESULT ' "$d/results/host-$n.out" >>"$res"
+	done
 
 	# GStreamer's v4l2convert (GREY in, GREY out: the blurred frame) against
 	# the CPU backend, frame by frame, on the frames videotestsrc made

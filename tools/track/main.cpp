@@ -221,6 +221,7 @@ class Tracker {
     struct Pending {
         bool valid = false;
         Frame f;
+        uint64_t cookie = 0;
         Output out;
         int64_t t_planes = 0;
     };
@@ -229,6 +230,8 @@ class Tracker {
     void open_accel();
     void fallback_to_cpu(const char* why);
     bool queue(const Frame& f, uint64_t cookie);
+    bool reap_late();
+    void timed_out();
     bool dequeue(Pending& p);
     void drain();
     void finish(Pending& p);
@@ -245,6 +248,7 @@ class Tracker {
     std::unique_ptr<Source> src_;
     std::unique_ptr<Accelerator> acc_;
     bool cpu_forced_ = false;
+    int timeouts_ = 0;  // consecutive
     std::unique_ptr<Detector> det_;
     CameraModel cam_;
     Sizes sizes_;
@@ -378,8 +382,36 @@ void Tracker::fallback_to_cpu(const char* why) {
     open_accel();
 }
 
+// A late frame (the device answered after the timeout) holds a slot: its
+// planes are dropped (counted) when they come.
+bool Tracker::reap_late() {
+    while (acc_->free_slots() == 0 && acc_->queued() > 0) {
+        auto late = acc_->dequeue(o_.timeout_ms);
+        if (!late)
+            return false;
+        late->release();  // its frame was counted when it timed out
+    }
+    return acc_->free_slots() > 0;
+}
+
+// The device did not answer in time: the frame is dropped; three times in a
+// row and the device is taken for gone.
+void Tracker::timed_out() {
+    if (++timeouts_ >= 3) {
+        timeouts_ = 0;
+        fallback_to_cpu("no planes within the timeout, three frames in a row");
+    } else {
+        std::fprintf(stderr, "zynqtag-track: no planes within %d ms: frame dropped\n",
+                     o_.timeout_ms);
+    }
+}
+
 bool Tracker::queue(const Frame& f, uint64_t cookie) {
     try {
+        if (!reap_late()) {
+            timed_out();
+            return false;
+        }
         src_->queue_into(*acc_, f, cookie);
         return true;
     } catch (const Error& e) {
@@ -396,13 +428,21 @@ bool Tracker::queue(const Frame& f, uint64_t cookie) {
 
 bool Tracker::dequeue(Pending& p) {
     try {
-        auto out = acc_->dequeue(o_.timeout_ms);
-        if (out) {
+        for (;;) {
+            auto out = acc_->dequeue(o_.timeout_ms);
+            if (!out) {
+                timed_out();
+                return false;
+            }
+            if (out->cookie() != p.cookie) {  // a late frame's planes (counted already)
+                out->release();
+                continue;
+            }
+            timeouts_ = 0;
             p.out = std::move(*out);
             p.t_planes = monotonic_us();
             return true;
         }
-        fallback_to_cpu("no planes within the timeout");
     } catch (const Error& e) {
         fallback_to_cpu(e.what());
     }
@@ -758,6 +798,7 @@ int Tracker::run() {
             drain();
             open_accel();  // the camera came back with another format
         }
+        cur.cookie = cookie;
         if (!queue(cur.f, cookie++)) {
             src_->release(cur.f);
             lost_++;
