@@ -65,7 +65,7 @@ expect() { # name expected-regex lines...
 }
 expect unknown_key "unknown_key.toml: key 'camra': no such option" 'camra = "1"'
 expect bad_number "bad_number.toml: key threads: .*many" 'threads = "many"'
-expect out_of_range "out_of_range.toml: key threads: .*99 not in range 1 to 64" 'threads = 99'
+expect out_of_range "out_of_range.toml: key threads: expected an integer in 1..64, got '99'" 'threads = 99'
 expect bad_link "bad_link.toml: key mavlink: .*'udp:localhost': needs a host and a port" 'mavlink = ["udp:localhost"]'
 expect bad_baud "bad_baud.toml: key mavlink: .*baud rate 12345 not one of" 'mavlink = ["serial:/dev/ttyS0:12345"]'
 expect bad_extrinsics "bad_extrinsics.toml: key extrinsics: .*R is not a rotation" 'extrinsics = "1,0,0,0,1,0,0,0,2,0,0,0"'

@@ -1,21 +1,13 @@
 # zynqtag-track: camera or video in, MAVLink 2 and JSON Lines out (host and
-# armhf). Video files and non-PGM images are read through OpenCV where the
-# build has it; PGM images and V4L2 cameras need nothing but the library.
+# armhf; the command line is tools/common's zt_cli, on CLI11). Video files and
+# non-PGM images are read through OpenCV where the build has it; PGM images and
+# V4L2 cameras need nothing but the library.
 add_library(zt_mavlink STATIC mavlink.cpp)
 target_include_directories(zt_mavlink PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(zt_mavlink PRIVATE zt_warnings)
 
-# CLI11 is header-only (Debian's libcli11-dev, arch all, in /usr/include/CLI);
-# a cross build must not see the rest of the host's /usr/include, so the
-# folder is linked into the build tree alone.
-find_path(ZT_CLI11_DIR CLI/CLI.hpp PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH REQUIRED)
-set(zt_cli11_inc ${CMAKE_BINARY_DIR}/cli11-include)
-file(MAKE_DIRECTORY ${zt_cli11_inc})
-file(CREATE_LINK ${ZT_CLI11_DIR}/CLI ${zt_cli11_inc}/CLI SYMBOLIC)
-
 add_executable(zynqtag-track main.cpp flight.cpp link.cpp source.cpp)
-target_link_libraries(zynqtag-track PRIVATE zynqtag zt_mavlink zt_warnings)
-target_include_directories(zynqtag-track SYSTEM PRIVATE ${zt_cli11_inc})
+target_link_libraries(zynqtag-track PRIVATE zynqtag zt_mavlink zt_cli zt_warnings)
 target_compile_definitions(zynqtag-track PRIVATE ZT_VERSION="${PROJECT_VERSION}")
 if(OpenCV_FOUND)
   target_compile_definitions(zynqtag-track PRIVATE ZT_TRACK_OPENCV)

@@ -28,6 +28,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli.hpp"
+
 #include <zynqtag/accel.hpp>
 #include <zynqtag/camera.hpp>
 #include <zynqtag/detector.hpp>
@@ -848,10 +850,8 @@ CLI::Validator check(const char* what, F f) {
 
 // Every option; config files take the same names (without the dashes).
 void define(CLI::App& app, Options& o) {
-    app.set_version_flag("--version", std::string("zynqtag-track ") + ZT_VERSION);
     app.set_config("--config", "", "configuration file (TOML: key = value, the long option names)");
     app.allow_config_extras(CLI::config_extras_mode::error);
-    app.get_formatter()->column_width(34);
 
     app.add_option("--source", o.source,
                    "camera (/dev/videoN), video file, image, or image sequence (frames/%04d.pgm)");
@@ -868,7 +868,7 @@ void define(CLI::App& app, Options& o) {
         ->check(check("FORMAT", [](const std::string& v) { fourcc_from_string(v); }));
     app.add_option("--buffers", o.buffers, "camera buffers")
         ->capture_default_str()
-        ->check(CLI::Range(2, 32));
+        ->check(zt::tools::range(2, 32, true));
     app.add_option("--camera", o.camera, "intrinsics fx,fy,cx,cy[,k1,k2,p1,p2[,k3]] (OpenCV's)")
         ->check(check("INTRINSICS", [](const std::string& v) { CameraModel::parse(v); }));
     app.add_option("--calib", o.calib, "OpenCV calibration YAML/XML")
@@ -896,16 +896,16 @@ void define(CLI::App& app, Options& o) {
         }));
     app.add_option("--sigma", o.sigma, "blur sigma of the planes, pixels")
         ->capture_default_str()
-        ->check(CLI::Range(0.0, 2.0));
+        ->check(zt::tools::range(0.0, 2.0));
     app.add_option("--threads", o.threads, "detector threads")
         ->capture_default_str()
-        ->check(CLI::Range(1, 64));
+        ->check(zt::tools::range(1, 64, true));
     app.add_option("--max-hamming", o.max_hamming, "bits the decoder may correct")
         ->capture_default_str()
-        ->check(CLI::Range(0, 3));
+        ->check(zt::tools::range(0, 3, true));
     app.add_option("--landing-id", o.landing_id,
                    "the tag to land on (default: the bundle, else the largest tag seen)")
-        ->check(CLI::Range(0, 65535));
+        ->check(zt::tools::range(0, 65535, true));
     app.add_option("--extrinsics", o.extrinsics,
                    "camera in the body frame: down, forward, or R (9, row-major) and x,y,z")
         ->capture_default_str()
@@ -914,13 +914,13 @@ void define(CLI::App& app, Options& o) {
         ->check(check("LINK", [](const std::string& v) { check_link_spec(v); }));
     app.add_option("--sysid", o.sysid, "MAVLink system id")
         ->capture_default_str()
-        ->check(CLI::Range(1, 255));
+        ->check(zt::tools::range(1, 255, true));
     app.add_option("--compid", o.compid, "MAVLink component id")
         ->capture_default_str()
-        ->check(CLI::Range(1, 255));
+        ->check(zt::tools::range(1, 255, true));
     app.add_option("--heartbeat-rate", o.heartbeat_hz, "HEARTBEAT rate, Hz (0: none)")
         ->capture_default_str()
-        ->check(CLI::Range(0.0, 50.0));
+        ->check(zt::tools::range(0.0, 50.0));
     app.add_option("--messages", o.messages,
                    "messages per frame: landing_target, vision_position_estimate (comma list)")
         ->capture_default_str()
@@ -937,14 +937,14 @@ void define(CLI::App& app, Options& o) {
     app.add_option("--json", o.json, "JSON Lines per frame to FILE, or - for stdout");
     app.add_option("--stats", o.stats_s, "statistics every N seconds (0: at exit only)")
         ->capture_default_str()
-        ->check(CLI::Range(0.0, 86400.0));
+        ->check(zt::tools::range(0.0, 86400.0));
     app.add_option("--max-frames", o.max_frames, "stop after N processed frames")
-        ->check(CLI::Range(0L, 2000000000L));
-    app.add_option("--duration", o.duration_s, "stop after S seconds")->check(CLI::Range(0.0, 1e9));
+        ->check(zt::tools::range(0, 2e9, true));
+    app.add_option("--duration", o.duration_s, "stop after S seconds")
+        ->check(zt::tools::range(0.0, 1e9));
     app.add_option("--timeout-ms", o.timeout_ms, "longest wait on the camera or the accelerator")
         ->capture_default_str()
-        ->check(CLI::Range(10, 60000));
-    app.add_flag("-q,--quiet", o.quiet, "only errors and the final statistics on stderr");
+        ->check(zt::tools::range(10, 60000, true));
 }
 
 // A parse error, told as coming from the configuration file when the file
@@ -953,12 +953,12 @@ std::string explain(const CLI::ParseError& e, const std::string& config) {
     if (config.empty())
         return e.what();
     Options o2;
-    CLI::App app2;
-    define(app2, o2);
+    auto app2 = zt::tools::make_app("zynqtag-track", "");
+    define(*app2, o2);
     std::string what;
     try {
         const char* argv2[] = {"zynqtag-track", "--config", config.c_str()};
-        app2.parse(3, const_cast<char**>(argv2));
+        app2->parse(3, const_cast<char**>(argv2));
         return e.what();  // the file parses: the error is on the command line
     } catch (const CLI::ParseError& e2) {
         what = e2.what();
@@ -976,10 +976,11 @@ std::string explain(const CLI::ParseError& e, const std::string& config) {
 
 int main(int argc, char** argv) {
     Options o;
-    CLI::App app{
+    auto appp = zt::tools::make_app(
+        "zynqtag-track",
         "zynqtag-track: AprilTags from a camera or video file to an autopilot (MAVLink 2) and "
-        "JSON Lines",
-        "zynqtag-track"};
+        "JSON Lines");
+    CLI::App& app = *appp;
     define(app, o);
     std::string config;
     for (int i = 1; i + 1 < argc; ++i)
@@ -1001,9 +1002,10 @@ int main(int argc, char** argv) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
         std::fprintf(stderr, "zynqtag-track: %s\n", explain(e, config).c_str());
-        std::fprintf(stderr, "Run with --help for more information.\n");
+        std::fprintf(stderr, "Try 'zynqtag-track --help' for more information.\n");
         return 2;
     }
+    o.quiet = zt::tools::quiet();
     struct sigaction sa {};
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, nullptr);
