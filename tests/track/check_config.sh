@@ -54,6 +54,10 @@ if [ "$(lt file.jsonl)" = 3 ] && [ "$(strip file.jsonl)" = "$(strip cli.jsonl)" 
 "$bin/zynqtag-track" --config good.toml --messages vision_position_estimate --json over.jsonl -q 2>/dev/null
 if grep -q '"landing_target": null, "vision_position_estimate": {' over.jsonl; then ok; else bad "--messages did not override the file"; fi
 
+# angles only (PX4): position_valid 0 in every LANDING_TARGET
+"$bin/zynqtag-track" --config good.toml --landing-position false --json angles.jsonl -q 2>/dev/null
+if [ "$(grep -c '"position_valid": 0' angles.jsonl)" = 3 ]; then ok; else bad "--landing-position false"; fi
+
 # bad files: status 2, the file, the key and the reason
 expect() { # name expected-regex lines...
 	local name=$1 re=$2

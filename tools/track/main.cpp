@@ -68,6 +68,7 @@ struct Options {
     int threads = 2;
     int max_hamming = 2;
     int landing_id = -1;
+    bool landing_position = true;  // LANDING_TARGET position_valid (PX4: false)
     std::string extrinsics = "down";
     std::vector<std::string> mavlink;
     int sysid = 1, compid = 191;  // MAV_COMP_ID_ONBOARD_COMPUTER
@@ -558,6 +559,12 @@ void Tracker::finish(Pending& p) {
         tracking_ = true;
         last_target_ = target_key;
         lt = landing_target(target->best.pose, target_size, ext_, f.capture_us, target_num);
+        if (!o_.landing_position) {  // angles only (PX4 takes no body-frame position)
+            lt.position_valid = 0;
+            lt.x = lt.y = lt.z = 0;
+            lt.q[0] = 1;
+            lt.q[1] = lt.q[2] = lt.q[3] = 0;
+        }
         vpe = vision_position(*target, ext_, f.capture_us, reset_counter_);
         uint8_t buf[mavlink::kMaxFrame];
         for (std::size_t i = 0; i < links_.size(); ++i) {
@@ -903,6 +910,10 @@ void define(CLI::App& app, Options& o) {
     app.add_option("--max-hamming", o.max_hamming, "bits the decoder may correct")
         ->capture_default_str()
         ->check(zt::tools::range(0, 3, true));
+    app.add_option("--landing-position", o.landing_position,
+                   "LANDING_TARGET with the body-frame position (true, ArduPilot) or angles only "
+                   "(false, PX4)")
+        ->capture_default_str();
     app.add_option("--landing-id", o.landing_id,
                    "the tag to land on (default: the bundle, else the largest tag seen)")
         ->check(zt::tools::range(0, 65535, true));
