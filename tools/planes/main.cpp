@@ -56,41 +56,28 @@ void write_raw(const std::string& path, const zt::PlaneView<T>& p) {
         throw zt::IoError(path + ": cannot write: " + std::strerror(errno));
 }
 
-struct Size {
-    int w = 0, h = 0;
-};
-
-// "WxH" of --gray-raw; the validator has checked the syntax.
-Size parse_size(const std::string& s) {
-    Size z;
-    char x = 0, extra = 0;
-    if (std::sscanf(s.c_str(), "%d%c%d%c", &z.w, &x, &z.h, &extra) != 3 || x != 'x' || z.w <= 0 ||
-        z.h <= 0 || z.w > 65535 || z.h > 65535)
-        z = {};
-    return z;
-}
-
 cv::Mat load(const std::string& path, const std::string& gray_raw) {
     if (gray_raw.empty())
         return zt::tools::read_gray_picture(path);
-    const Size z = parse_size(gray_raw);
     const std::string fmt = zt::tools::picture_format(path);
     if (!fmt.empty())
         throw zt::IoError(path + ": is a " + fmt +
                           " picture, not raw gray (drop --gray-raw to read it as a picture)");
+    int w = 0, h = 0;
+    zt::parse_frame_size(gray_raw, w, h);
     std::ifstream f(path, std::ios::binary | std::ios::ate);
     if (!f)
         throw zt::IoError(path + ": cannot open: " + std::strerror(errno), errno);
     const std::streamoff size = f.tellg();
-    const std::streamoff want = static_cast<std::streamoff>(z.w) * z.h;
+    const std::streamoff want = static_cast<std::streamoff>(w) * h;
     if (size != want)
         throw zt::IoError(path + ": " + std::to_string(size) + " bytes, but " + gray_raw +
                           " gray is " + std::to_string(want));
     f.seekg(0);
-    cv::Mat m(z.h, z.w, CV_8U);
-    f.read(reinterpret_cast<char*>(m.data), want);
-    if (f.gcount() != want)
-        throw zt::IoError(path + ": read error: " + std::strerror(errno), errno);
+    const zt::Image<uint8_t> img = zt::read_gray_raw(f, gray_raw, path);
+    cv::Mat m(h, w, CV_8U);
+    for (int y = 0; y < h; ++y)
+        std::memcpy(m.ptr(y), img.view().row(y), static_cast<std::size_t>(w));
     return m;
 }
 
@@ -194,7 +181,13 @@ int main(int argc, char** argv) {
         ->type_name("WxH")
         ->check(CLI::Validator(
             [](std::string& v) -> std::string {
-                return parse_size(v).w ? "" : "expected WxH (e.g. 640x480), got '" + v + "'";
+                try {
+                    int w = 0, h = 0;
+                    zt::parse_frame_size(v, w, h);
+                    return "";
+                } catch (const zt::InvalidArgument& e) {
+                    return e.what();
+                }
             },
             ""));
     return zt::tools::run(*app, argc, argv, [&] {

@@ -3,6 +3,8 @@
 // through include/zynqtag/pixel.h.
 #pragma once
 
+#include <iosfwd>
+#include <string>
 #include <vector>
 
 #include <zynqtag/pixel.h>
@@ -34,6 +36,15 @@ void check_cpu_frame_size(int width, int height);
 // Throws InvalidArgument unless the frame and every non-empty output plane
 // have the same size within the CPU path's limits and strides that hold a line.
 void check_planes_args(const GrayView& in, const PlanesOut& out);
+
+// "WxH" (e.g. --gray-raw 640x480): decimal sizes within ZT_MIN..ZT_MAX, nothing
+// else. Throws InvalidArgument.
+void parse_frame_size(const std::string& spec, int& width, int& height);
+
+// A raw 8-bit gray frame of `size` ("WxH", as parse_frame_size) from the first
+// W*H bytes of `in` (further bytes are left unread). Throws InvalidArgument for
+// the size and IoError, naming `name`, when `in` ends sooner.
+Image<uint8_t> read_gray_raw(std::istream& in, const std::string& size, const std::string& name);
 
 // The plain reference: reads like docs/pixel-pipeline.md, one pixel at a time.
 void planes_reference(const GrayView& in, const zt_blur_coefs& k, const PlanesOut& out);
