@@ -105,7 +105,8 @@ void Output::copy_to(const PlanesOut& out) const {
     const int w = backend_->config().width;
     const int h = backend_->config().height;
     auto check = [&](int pw, int ph, std::ptrdiff_t stride, std::size_t bpp, const char* name) {
-        if (pw != w || ph != h || stride < static_cast<std::ptrdiff_t>(w * bpp))
+        if (pw != w || ph != h || stride < static_cast<std::ptrdiff_t>(w * bpp) ||
+            stride % static_cast<std::ptrdiff_t>(bpp) != 0)
             throw InvalidArgument(std::string("Output::copy_to: ") + name + " plane is " +
                                   std::to_string(pw) + "x" + std::to_string(ph) + " stride " +
                                   std::to_string(stride) + ", frame is " + std::to_string(w) + "x" +

@@ -42,7 +42,12 @@ zt_status zt_accel_open(const zt_accel_config* config, zt_accel** accel) {
         read_struct(config, full, "zt_accel_open", "zt_accel_config");
         const zt_accel_config* c = &full;
         zt::AccelConfig cfg;
-        switch (c->backend) {
+        // A C caller may store any int in the enum; loading a value outside
+        // the enumerators as zt_backend is undefined in C++, so read the int.
+        static_assert(sizeof(zt_backend) == sizeof(int), "zt_backend is an int in C");
+        int backend = 0;
+        std::memcpy(&backend, &c->backend, sizeof backend);
+        switch (backend) {
             case ZT_BACKEND_AUTO:
                 cfg.backend = zt::BackendKind::Auto;
                 break;
@@ -54,7 +59,7 @@ zt_status zt_accel_open(const zt_accel_config* config, zt_accel** accel) {
                 break;
             default:
                 throw zt::InvalidArgument("zt_accel_open: unknown backend " +
-                                          std::to_string(static_cast<int>(c->backend)));
+                                          std::to_string(backend));
         }
         if (c->device)
             cfg.device = c->device;

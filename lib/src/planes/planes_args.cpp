@@ -1,5 +1,6 @@
 // Argument checks and coefficient set-up shared by both CPU implementations.
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include <zynqtag/cpu_planes.hpp>
@@ -40,6 +41,12 @@ void check_plane(const char* name, const PlaneView<T>& p, int width, int height)
                               " is smaller than a line of " +
                               std::to_string(sizeof(T) * static_cast<std::size_t>(width)) +
                               " bytes");
+    // every line of 16-bit pixels on a 16-bit boundary
+    if (p.stride % static_cast<std::ptrdiff_t>(alignof(T)) != 0 ||
+        reinterpret_cast<std::uintptr_t>(p.data) % alignof(T) != 0)
+        throw InvalidArgument(std::string(name) + " plane: stride " + std::to_string(p.stride) +
+                              " or start address not a multiple of its " +
+                              std::to_string(sizeof(T)) + "-byte pixels");
 }
 
 }  // namespace

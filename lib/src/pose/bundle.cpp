@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -48,7 +49,7 @@ Bundle parse_bundle(const std::string& text, const std::string& name) {
         }
         BundleTag t;
         t.family = tok[0];
-        if (v[0] != std::floor(v[0]) || v[0] < 0)
+        if (v[0] != std::floor(v[0]) || v[0] < 0 || v[0] > std::numeric_limits<int>::max())
             throw InvalidArgument(where + ": the id must be a non-negative integer");
         t.id = static_cast<int>(v[0]);
         t.size = v[1];
@@ -57,7 +58,8 @@ Bundle parse_bundle(const std::string& text, const std::string& name) {
         Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
         if (v.size() == 8) {
             const Eigen::Vector3d w3(v[5], v[6], v[7]);
-            const double th = w3.norm() * 3.14159265358979323846 / 180.0;
+            // stableNorm: no overflow to inf for huge (but finite) components
+            const double th = w3.stableNorm() * 3.14159265358979323846 / 180.0;
             if (th > 0)
                 R = Eigen::AngleAxisd(th, w3.normalized()).toRotationMatrix();
         }
