@@ -19,6 +19,7 @@ option(ZT_WERROR "treat warnings as errors in project code" ON)
 
 include(GNUInstallDirs)
 include(CTest)
+include(cmake/sanitize.cmake)
 
 # Warnings for project code only: add zt_warnings to every project target.
 add_library(zt_warnings INTERFACE)
@@ -31,6 +32,14 @@ target_include_directories(zt_shared INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/kernel/uapi>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+
+# The fuzz build (cmake/sanitize.cmake): the library and the fuzz targets only.
+if(ZT_FUZZ)
+  find_package(PkgConfig REQUIRED)
+  add_subdirectory(lib)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 # Host-only dependencies (not installed for armhf).
 if(NOT ZT_CROSS_ARMHF)
