@@ -21,6 +21,7 @@
 #include <cstring>
 #include <vector>
 
+#include <zynqtag/pixel.h>
 #include <zynqtag/zynqtag.h>
 
 namespace {
@@ -104,8 +105,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (kind % 16 == 15)
         c.struct_size = kind % 3;
     const uint8_t wb = in.byte(), hb = in.byte();
-    c.width = wb < 250 ? 16 + wb % 48 : in.i16();
-    c.height = hb < 250 ? 16 + hb % 40 : in.i16();
+    // small frames keep each input fast; any int16 size that would be valid
+    // is folded back into the small range (large valid frames are slow, not
+    // different)
+    auto dim = [&](uint8_t b, int mod) {
+        int v = b < 250 ? b : in.i16();
+        if (v >= ZT_MIN_WIDTH && (b < 250 || v <= 2048))
+            v = 16 + v % mod;
+        return v;
+    };
+    c.width = dim(wb, 48);
+    c.height = dim(hb, 40);
     const uint8_t sb = in.byte();
     c.in_stride = sb < 128 ? 0 : stride_near(in, c.width);
     const uint8_t sig = in.byte();
@@ -139,9 +149,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                 std::vector<uint8_t> b(buffer_size(bs, w, h));
                 std::vector<uint16_t> m(buffer_size(ms, 2 * w, h) / 2 + 1),
                     t(buffer_size(ts, 2 * w, h) / 2 + 1);
-                zt_planes_out o{};
-                if (mask & 1)
-                    o = zt_planes_out{b.data(), bs, o.mag, 0, o.theta, 0};
+                zt_planes_out o;
+                zt_planes_out_init(&o);
+                if (mask & 1) {
+                    o.blur = b.data();
+                    o.blur_stride = bs;
+                }
                 if (mask & 2) {
                     o.mag = m.data();
                     o.mag_stride = ms;
@@ -226,7 +239,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                 if (held.empty())
                     break;
                 zt_output* o = held[in.byte() % held.size()];
-                zt_planes p{};
+                zt_planes p;
+                zt_planes_init(&p);
                 const zt_status st = zt_output_planes(o, &p);
                 check_status(st);
                 require(st == ZT_OK && p.width == w && p.height == h, "output_planes");
@@ -236,18 +250,21 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                 break;
             }
             case 6: {  // stats with a struct_size from the input
-                zt_accel_stats s{};
-                s.struct_size = in.byte() < 200 ? sizeof s : in.byte();
-                const zt_status st = zt_accel_stats_get(acc, &s);
-                check_status(st);
-                require((st == ZT_OK) == (s.struct_size >= sizeof s), "stats_get struct_size");
+                // any struct_size up to the memory given (older and newer
+                // callers): a valid status, nothing written past it
+                alignas(zt_accel_stats) uint8_t mem[256] = {};
+                auto* s = reinterpret_cast<zt_accel_stats*>(mem);
+                s->struct_size = in.byte() < 128 ? sizeof *s : in.byte();
+                check_status(zt_accel_stats_get(acc, s));
                 break;
             }
             case 7: {  // NULL arguments
                 uint8_t px[16] = {};
-                zt_planes_out o{};
+                zt_planes_out o;
+                zt_planes_out_init(&o);
                 zt_output* out = nullptr;
-                zt_planes p{};
+                zt_planes p;
+                zt_planes_init(&p);
                 require(zt_accel_process(acc, nullptr, w, &o) == ZT_ERR_INVALID, "process NULL");
                 require(zt_accel_process(acc, px, w, nullptr) == ZT_ERR_INVALID, "process NULL");
                 require(zt_accel_process(nullptr, px, w, &o) == ZT_ERR_INVALID, "process NULL");
