@@ -13,15 +13,18 @@ namespace detail {
 
 namespace {
 
-inline uint32_t find_root(UfNode* nodes, uint32_t i) {
+inline uint32_t find_root(uint32_t* parent, uint32_t i) {
     // path halving
-    while (nodes[i].parent != i) {
-        const uint32_t gp = nodes[nodes[i].parent].parent;
-        nodes[i].parent = gp;
+    while (parent[i] != i) {
+        const uint32_t gp = parent[parent[i]];
+        parent[i] = gp;
         i = gp;
     }
     return i;
 }
+
+// Edges this far ahead have their pixels' parents fetched into the cache.
+constexpr uint32_t kPrefetch = 16;
 
 }  // namespace
 
@@ -32,12 +35,14 @@ ClusterStage::ClusterStage(const DetectorParams& p)
       min_mag_(p.min_mag) {}
 
 void ClusterStage::resize(size_t pixels) {
-    nodes_.resize(pixels);
+    parent_.resize(pixels);
+    stats_.resize(pixels);
 }
 
 // Compared by multiplication instead of division, so exact in integers.
 void ClusterStage::merge(const FrameInput& f, const EdgeList& el) {
-    UfNode* nd = el.nodes;
+    uint32_t* parent = el.forest.parent;
+    UfStats* nd = el.forest.stats;
     const int W = f.W;
     const int64_t kt = theta_thresh_, km = mag_thresh_;
     const int64_t off[4] = {1, W, W + 1, W - 1};
@@ -46,13 +51,15 @@ void ClusterStage::merge(const FrameInput& f, const EdgeList& el) {
     const uint32_t* const edge = el.edge;
     const uint32_t count = el.count;
     for (uint32_t e = 0; e < count; e++) {
+        if (e + kPrefetch < count)
+            __builtin_prefetch(&parent[edge[e + kPrefetch] >> 2]);
         const uint32_t a = edge[e] >> 2;
         const uint32_t b = static_cast<uint32_t>(a + off[edge[e] & 3]);
-        uint32_t ra = find_root(nd, a), rb = find_root(nd, b);
+        uint32_t ra = find_root(parent, a), rb = find_root(parent, b);
         if (ra == rb)
             continue;
-        const UfNode& A = nd[ra];
-        const UfNode& B = nd[rb];
+        const UfStats& A = nd[ra];
+        const UfStats& B = nd[rb];
         const int32_t costa = A.tmax - A.tmin, costb = B.tmax - B.tmin;
         // shift b's span by whole turns so its centre is within pi of a's
         const int32_t d2 = (A.tmin + A.tmax) - (B.tmin + B.tmax);
@@ -74,8 +81,8 @@ void ClusterStage::merge(const FrameInput& f, const EdgeList& el) {
         // union by size
         if (A.size < B.size)
             std::swap(ra, rb);
-        UfNode& R = nd[ra];
-        nd[rb].parent = ra;
+        UfStats& R = nd[ra];
+        parent[rb] = ra;
         R.size = static_cast<uint32_t>(sz);
         // keep the span near [0, 2 pi) so it never drifts
         const int32_t keep = (tmin >= 65536 || tmin < -65536) ? (tmin / 65536) * 65536 : 0;
@@ -87,7 +94,8 @@ void ClusterStage::merge(const FrameInput& f, const EdgeList& el) {
 }
 
 ClusterSet ClusterStage::gather(const FrameInput& f, const EdgeList& el) {
-    UfNode* nd = el.nodes;
+    uint32_t* parent = el.forest.parent;
+    UfStats* nd = el.forest.stats;
     const int W = f.W, H = f.H;
     const uint32_t minpix = static_cast<uint32_t>(min_pixels_);
     const size_t maxcl = el.strong / minpix + 1;
@@ -103,12 +111,16 @@ ClusterSet ClusterStage::gather(const FrameInput& f, const EdgeList& el) {
         for (int x = 0; x < W; x++) {
             if (m[x] < min_mag_)
                 continue;
-            const uint32_t r = find_root(nd, static_cast<uint32_t>(y) * W + x);
+            const uint32_t r = find_root(parent, static_cast<uint32_t>(y) * W + x);
             if (nd[r].size < minpix)
                 continue;
-            uint32_t lab = nd[r].label;
-            if (lab == kNone) {
-                lab = nd[r].label = ncl++;
+            uint32_t lab;
+            if (nd[r].tmax == kLabelled) {
+                lab = static_cast<uint32_t>(nd[r].tmin);
+            } else {
+                lab = ncl++;
+                nd[r].tmin = static_cast<int32_t>(lab);
+                nd[r].tmax = kLabelled;
                 count_[lab] = 0;
             }
             count_[lab]++;

@@ -54,7 +54,7 @@ int EdgeStage::band_y0(int H, int b) const {
 
 // Pass 1 over one band: each strong pixel's node, its four edge costs and the
 // band's cost histogram.
-void EdgeStage::edges_band(const FrameInput& f, UfNode* nodes, int b) {
+void EdgeStage::edges_band(const FrameInput& f, UfForest forest, int b) {
     const int S = scale_;
     const int W = f.W, H = f.H;
     const PlanesIn& in = f.planes;
@@ -71,14 +71,16 @@ void EdgeStage::edges_band(const FrameInput& f, UfNode* nodes, int b) {
         const uint16_t* m = in.mag.row(y);
         const uint16_t* t = in.theta.row(y);
         uint32_t* c = &code_[static_cast<size_t>(y) * W];
-        UfNode* nd = &nodes[static_cast<size_t>(y) * W];
+        uint32_t* par = &forest.parent[static_cast<size_t>(y) * W];
+        UfStats* st = &forest.stats[static_cast<size_t>(y) * W];
         for (int x = 0; x < W; x++) {
             if (m[x] < min_mag) {
                 c[x] = kNone;
                 continue;
             }
             const uint32_t idx = static_cast<uint32_t>(y) * W + x;
-            nd[x] = UfNode{idx, 1, t[x], t[x], m[x], m[x], kNone};
+            par[x] = idx;
+            st[x] = UfStats{1, t[x], t[x], m[x], m[x]};
             strong++;
             uint32_t packed = kNone;
             for (int k = 0; k < 4; k++) {
@@ -134,11 +136,12 @@ void EdgeStage::scatter_band(const FrameInput& f, int b) {
     }
 }
 
-EdgeList EdgeStage::run(const FrameInput& f, UfNode* forest, WorkerPool& pool, double stage_ms[2]) {
+EdgeList EdgeStage::run(const FrameInput& f, UfForest forest, WorkerPool& pool,
+                        double stage_ms[2]) {
     struct Ctx {
         EdgeStage* self;
         const FrameInput* f;
-        UfNode* nodes;
+        UfForest forest;
         bool scatter;
     } ctx{this, &f, forest, false};
     auto fn = [](void* c, int task, int) {
@@ -146,7 +149,7 @@ EdgeList EdgeStage::run(const FrameInput& f, UfNode* forest, WorkerPool& pool, d
         if (x->scatter)
             x->self->scatter_band(*x->f, task);
         else
-            x->self->edges_band(*x->f, x->nodes, task);
+            x->self->edges_band(*x->f, x->forest, task);
     };
     Clock::time_point t0 = Clock::now();
     pool.run(bands_, fn, &ctx);
@@ -171,7 +174,7 @@ EdgeList EdgeStage::run(const FrameInput& f, UfNode* forest, WorkerPool& pool, d
     out.edge = edges_.data();
     out.count = total;
     out.code = code_.data();
-    out.nodes = forest;
+    out.forest = forest;
     for (int b = 0; b < bands_; b++)
         out.strong += strong_[b];
     return out;

@@ -117,14 +117,21 @@ void parallel_for(WorkerPool& pool, int n, F& fn) {
 
 // ------------------------------------------------------------------- edges
 
-// One union-find node per pixel (flat, interleaved, as apriltag 3's
-// unionfind.h) with the cluster statistics of the original's mergeEdges.
-struct UfNode {
-    uint32_t parent;
+// The union-find forest, one node per pixel: the parents on their own (what
+// every find walks, 4 bytes a pixel, so a cache line holds 16 neighbours) and
+// the cluster statistics of the original's mergeEdges, read at roots only.
+struct UfStats {
     uint32_t size;
-    int32_t tmin, tmax;   // theta span, binary angle, unwrapped
+    int32_t tmin, tmax;   // theta span, binary angle, unwrapped; once the
+                          // clusters are numbered, a root's tmin is its number
+                          // and tmax kLabelled
     uint16_t mmin, mmax;  // magnitude span, Q9.4
-    uint32_t label;       // cluster number once clustered, else kNone
+};
+constexpr int32_t kLabelled = INT32_MIN;
+
+struct UfForest {
+    uint32_t* parent = nullptr;
+    UfStats* stats = nullptr;
 };
 
 // The edges of a frame in ascending weight: pixel * 4 + k, k the neighbour
@@ -134,7 +141,7 @@ struct EdgeList {
     const uint32_t* edge = nullptr;
     uint32_t count = 0;
     const uint32_t* code = nullptr;  // per pixel: 4 packed costs (0xFF none), kNone if weak
-    UfNode* nodes = nullptr;
+    UfForest forest;
     uint32_t strong = 0;  // pixels with a node
 };
 
@@ -143,11 +150,11 @@ class EdgeStage {
     EdgeStage(const DetectorParams& p, int bands);
     void resize(size_t pixels);
     // stage_ms[0]: the edge pass, [1]: the counting sort
-    EdgeList run(const FrameInput& f, UfNode* forest, WorkerPool& pool, double stage_ms[2]);
+    EdgeList run(const FrameInput& f, UfForest forest, WorkerPool& pool, double stage_ms[2]);
     size_t bytes() const { return code_.bytes() + edges_.bytes(); }
 
   private:
-    void edges_band(const FrameInput& f, UfNode* nodes, int b);
+    void edges_band(const FrameInput& f, UfForest forest, int b);
     void scatter_band(const FrameInput& f, int b);
     int band_y0(int H, int b) const;
 
@@ -177,20 +184,21 @@ class ClusterStage {
   public:
     explicit ClusterStage(const DetectorParams& p);
     void resize(size_t pixels);
-    UfNode* forest() { return nodes_.data(); }  // seeded by the edge stage
+    UfForest forest() { return {parent_.data(), stats_.data()}; }  // seeded by the edge stage
     // The original's mergeEdges over the edges in weight order.
     void merge(const FrameInput& f, const EdgeList& e);
     // Clusters of at least min_cluster_pixels.
     ClusterSet gather(const FrameInput& f, const EdgeList& e);
     size_t bytes() const {
-        return nodes_.bytes() + count_.bytes() + start_.bytes() + tmp_xy_.bytes() +
-               tmp_lab_.bytes() + points_.bytes();
+        return parent_.bytes() + stats_.bytes() + count_.bytes() + start_.bytes() +
+               tmp_xy_.bytes() + tmp_lab_.bytes() + points_.bytes();
     }
 
   private:
     long long theta_thresh_, mag_thresh_;
     int min_pixels_, min_mag_;
-    Buffer<UfNode> nodes_;
+    Buffer<uint32_t> parent_;
+    Buffer<UfStats> stats_;
     Buffer<uint32_t> count_, start_, tmp_xy_, tmp_lab_, points_;
 };
 
