@@ -1,6 +1,7 @@
-// Decode (the original's step 8): per quad, each side refined against the
-// image gradient (refine_quad), then decoded by every family of the quad's
-// polarity (FamilyDecoder, decode.cpp). Quads are decoded in parallel, each
+// Decode (the original's step 8): per quad, decoded by every family of the
+// quad's polarity (FamilyDecoder, decode.cpp) on the fitted corners; a quad
+// that decodes has each side refined against the image gradient
+// (refine_quad) and is decoded again on the refined corners. Quads are decoded in parallel, each
 // into its own result slots, so the results are the same for any number of
 // threads.
 #include <algorithm>
@@ -28,17 +29,22 @@ void DecodeStage::decode_quad(const FrameInput& f, Quad& q, QuadResult* res, int
     const int nf = static_cast<int>(fams_->size());
     for (int k = 0; k < nf; k++)
         res[k].valid = false;
-    Vec2 c[4];
-    for (int k = 0; k < 4; k++)
-        c[k] = q.p[k];
-    if (refine_)
-        refine_quad(f.img, c, q.light_inside);
-    for (int k = 0; k < 4; k++)
-        q.p[k] = c[k];
+    // The fitted corners first: most quads are clutter and fail to decode
+    // there already; only those that decode are refined and decoded again.
+    bool any = false;
     for (int k = 0; k < nf; k++) {
         if ((*fams_)[k].reversed_border != q.light_inside)
             continue;
-        decoders_[k].decode(f.img, c, sharpening_, scratch_[worker], res[k]);
+        decoders_[k].decode(f.img, q.p, sharpening_, scratch_[worker], res[k]);
+        any |= res[k].valid;
+    }
+    if (!any || !refine_)
+        return;
+    refine_quad(f.img, q.p, q.light_inside);
+    for (int k = 0; k < nf; k++) {
+        if ((*fams_)[k].reversed_border != q.light_inside)
+            continue;
+        decoders_[k].decode(f.img, q.p, sharpening_, scratch_[worker], res[k]);
     }
 }
 
