@@ -112,9 +112,10 @@ TEST(DetectAlloc, CounterSeesAllocations) {
 }
 
 TEST(DetectAlloc, NoAllocationAfterFirstFrameOfASize) {
-    for (int threads : {1, 2}) {
+    for (int threads : {1, 2, 3}) {  // 3: one thread, decimate 2
         zt::DetectorParams p;
-        p.threads = threads;
+        p.threads = threads == 3 ? 1 : threads;
+        p.decimate = threads == 3 ? 2 : 1;
         zt::Detector det({"tag36h11", "tag25h9"}, p);
         const cv::Mat a = scene(640, 480, 1, 4), b = scene(640, 480, 2, 3),
                       c = scene(640, 480, 3, 0);

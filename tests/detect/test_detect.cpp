@@ -426,6 +426,50 @@ TEST(Detect, StressBoardBeyondTheCoreSize) {
     EXPECT_LT(per_pixel, 64.0) << det.stats().memory_bytes << " bytes";
 }
 
+// Decimation (apriltag 3's quad_decimate): quads found on the frame shrunk
+// twice, corners refined and tags decoded at full resolution. On the FRC field
+// photos of ../shared/real it finds the tags full resolution finds, with the
+// same ids and corners within a few hundredths of a pixel of them.
+TEST(Detect, DecimateFindsTheSameTagsRefinedAtFullResolution) {
+    zt::Detector full({"tag36h11"});
+    zt::DetectorParams p;
+    p.decimate = 2;
+    zt::Detector dec({"tag36h11"}, p);
+    int found = 0;
+    double worst = 0;
+    for (const char* name :
+         {"2024_Amp_42in.jpg", "2024_GeneralField1.jpg", "2024_GeneralField3.jpg",
+          "2024_SpeakerCenter_63in.jpg", "2024_StageLeft_51in.jpg"}) {
+        const std::string path = std::string(ZT_SHARED_DIR) + "/real/" + name;
+        const cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE);
+        ASSERT_FALSE(img.empty()) << path;
+        const zt::GrayView g{img.data, img.cols, img.rows, static_cast<std::ptrdiff_t>(img.step)};
+        const std::vector<zt::Detection> a = full.detect(g);
+        const std::vector<zt::Detection>& b = dec.detect(g);
+        EXPECT_EQ(a.size(), b.size()) << name;
+        for (const zt::Detection& da : a) {
+            bool match = false;
+            for (const zt::Detection& db : b) {
+                if (db.id != da.id ||
+                    std::hypot(db.center[0] - da.center[0], db.center[1] - da.center[1]) > 2)
+                    continue;
+                match = true;
+                for (int k = 0; k < 4; k++)
+                    worst = std::max(worst, std::hypot(db.corners[k][0] - da.corners[k][0],
+                                                       db.corners[k][1] - da.corners[k][1]));
+            }
+            EXPECT_TRUE(match) << name << " id " << da.id;
+            found += match;
+        }
+    }
+    EXPECT_GE(found, 5);
+    EXPECT_LT(worst, 0.1);
+    // the segmentation ran on a quarter of the pixels
+    EXPECT_LT(dec.stats().edges, full.stats().edges / 2);
+    p.decimate = 5;
+    EXPECT_THROW(zt::Detector({"tag36h11"}, p), zt::InvalidArgument);
+}
+
 TEST(Detect, DebugImagesShowEachStage) {
     zt::DetectorParams p;
     p.debug = true;

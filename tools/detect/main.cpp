@@ -49,6 +49,7 @@ struct Options {
     std::string backend = "auto";
     double sigma = 0.8;
     int threads = 1;
+    int decimate = 1;
     int max_hamming = 2;
     long max_frames = 0;  // 0: all
     std::string capture_size = "640x480";
@@ -182,6 +183,12 @@ void print_json(const std::string& image, long frame, int width, int height, con
         timing[zt::DetectorStats::kStageNames[k]] = zt::tools::rounded(s.stage_ms[k], 3);
     timing["total"] = zt::tools::rounded(s.total_ms, 3);
     rec["timing_ms"] = timing;
+    Json counts;
+    counts["edges"] = s.edges;
+    counts["clusters"] = s.clusters;
+    counts["segments"] = s.segments;
+    counts["quads"] = s.quads;
+    rec["counts"] = counts;
     Json list = Json::array();
     for (const zt::Detection& d : dets) {
         Json j;
@@ -374,6 +381,7 @@ int run(Options& o) {
     zt::DetectorParams p;
     p.sigma = o.sigma;
     p.threads = o.threads;
+    p.decimate = o.decimate;
     p.max_hamming = o.max_hamming;
     p.debug = !o.debug_dir.empty();
     std::unique_ptr<zt::Detector> det;
@@ -513,6 +521,11 @@ int main(int argc, char** argv) {
     app->add_option("--threads", o.threads, "worker threads of the detector")
         ->type_name("N")
         ->check(zt::tools::range(1, 64, true));
+    app->add_option("--decimate", o.decimate,
+                    "find quads on the frame shrunk D times (apriltag's quad_decimate), refine "
+                    "corners and decode at full resolution")
+        ->type_name("D")
+        ->check(zt::tools::range(1, 4, true));
     app->add_option("--max-hamming", o.max_hamming, "bits the decoder may correct")
         ->type_name("N")
         ->check(zt::tools::range(0, 3, true));

@@ -111,6 +111,15 @@ struct DetectorParams {
     // for every value.
     int threads = 1;
 
+    // Segmentation on a smaller frame, as apriltag 3's quad_decimate: with
+    // d > 1, detect(gray) averages each d x d block into one pixel and finds
+    // the quads there (planes, edges, ..., quads: d^2 times fewer pixels);
+    // the corners are then refined and the tags decoded on the full frame.
+    // Tags smaller than about 8 d pixels are lost. Frames that would become
+    // smaller than 16 x 16 are taken whole. Planes given to detect(gray,
+    // planes) are used as they are (decimate does not apply). 1..4.
+    int decimate = 1;
+
     // Keep a picture of each stage's output (debug_image()).
     bool debug = false;
 };

@@ -25,22 +25,25 @@ DecodeStage::DecodeStage(const DetectorParams& p, const std::vector<TagFamily>& 
         s.resize(maxw);
 }
 
-void DecodeStage::decode_quad(const FrameInput& f, Quad& q, QuadResult* res, int worker) {
+void DecodeStage::decode_quad(const FrameInput& f, Quad& q, QuadResult* res, bool coarse_first,
+                              int worker) {
     const int nf = static_cast<int>(fams_->size());
     for (int k = 0; k < nf; k++)
         res[k].valid = false;
     // The fitted corners first: most quads are clutter and fail to decode
     // there already; only those that decode are refined and decoded again.
-    bool any = false;
-    for (int k = 0; k < nf; k++) {
+    // (Not for corners from a decimated frame, too coarse to decode small tags.)
+    bool any = !coarse_first;
+    for (int k = 0; k < nf && coarse_first; k++) {
         if ((*fams_)[k].reversed_border != q.light_inside)
             continue;
         decoders_[k].decode(f.img, q.p, sharpening_, scratch_[worker], res[k]);
         any |= res[k].valid;
     }
-    if (!any || !refine_)
+    if (!any || (!refine_ && coarse_first))
         return;
-    refine_quad(f.img, q.p, q.light_inside);
+    if (refine_)
+        refine_quad(f.img, q.p, q.light_inside);
     for (int k = 0; k < nf; k++) {
         if ((*fams_)[k].reversed_border != q.light_inside)
             continue;
@@ -48,13 +51,14 @@ void DecodeStage::decode_quad(const FrameInput& f, Quad& q, QuadResult* res, int
     }
 }
 
-DecodeSet DecodeStage::run(const FrameInput& f, const QuadSet& qs, WorkerPool& pool) {
+DecodeSet DecodeStage::run(const FrameInput& f, const QuadSet& qs, WorkerPool& pool,
+                           bool coarse_first) {
     const int nf = static_cast<int>(fams_->size());
     const size_t n = static_cast<size_t>(qs.count) * nf;
     if (results_.size() < n)
         results_.resize(2 * n);
     auto one = [&](int i, int worker) {
-        decode_quad(f, qs.quad[i], &results_[static_cast<size_t>(i) * nf], worker);
+        decode_quad(f, qs.quad[i], &results_[static_cast<size_t>(i) * nf], coarse_first, worker);
     };
     parallel_for(pool, qs.count, one);
     DecodeSet out;

@@ -70,6 +70,7 @@ struct Detector::Impl {
     detail::ReconcileStage reconcile;
 
     int W = 0, H = 0;
+    Image<uint8_t> small;  // the decimated frame
     DetectorStats stats;
     Image<uint8_t> dbg_edges, dbg_clusters, dbg_segments, dbg_quads;
 
@@ -181,7 +182,31 @@ struct Detector::Impl {
         return f;
     }
 
-    const std::vector<Detection>& run(const GrayView& gray, const PlanesIn& pl) {
+    // Box average of each d x d block of gray into `small`.
+    GrayView decimated(const GrayView& gray, int d) {
+        const int w = gray.width / d, h = gray.height / d;
+        small.resize(w, h);
+        const Plane8 out = small.view();
+        const int n = d * d;
+        for (int y = 0; y < h; y++) {
+            uint8_t* o = out.row(y);
+            for (int x = 0; x < w; x++) {
+                int s = 0;
+                for (int j = 0; j < d; j++) {
+                    const uint8_t* r = gray.row(y * d + j) + x * d;
+                    for (int i = 0; i < d; i++)
+                        s += r[i];
+                }
+                o[x] = static_cast<uint8_t>((s + n / 2) / n);
+            }
+        }
+        return small.view();
+    }
+
+    // gray: the frame the planes were made from; full: the frame to refine
+    // and decode on, `scale` times larger (1: gray itself).
+    const std::vector<Detection>& run(const GrayView& gray, const PlanesIn& pl,
+                                      const GrayView& full, int scale) {
         const Clock::time_point t_all = Clock::now();
         const detail::FrameInput f = frame_input(gray, pl);
         setup(f.W, f.H);
@@ -209,7 +234,20 @@ struct Detector::Impl {
         stats.stage_ms[kQuads] = ms_since(t0);
 
         t0 = Clock::now();
-        const detail::DecodeSet ds = decode.run(f, qs, pool);
+        detail::FrameInput fd = f;
+        if (scale > 1) {
+            // a pixel (x, y) of the small frame covers [d x, d x + d) of the full one
+            for (int i = 0; i < qs.count; i++) {
+                for (Vec2& c : qs.quad[i].p) {
+                    c.x *= scale;
+                    c.y *= scale;
+                }
+            }
+            fd.img = full;
+            fd.W = full.width;
+            fd.H = full.height;
+        }
+        const detail::DecodeSet ds = decode.run(fd, qs, pool, scale == 1);
         stats.stage_ms[kDecode] = ms_since(t0);
 
         t0 = Clock::now();
@@ -217,7 +255,7 @@ struct Detector::Impl {
         stats.stage_ms[kReconcile] = ms_since(t0);
 
         if (p.debug)
-            draw_debug(f, el, cs, ss, qs);
+            draw_debug(f, el, cs, ss, qs, scale);
 
         stats.edges = static_cast<int>(el.count);
         stats.clusters = cs.count;
@@ -237,7 +275,7 @@ struct Detector::Impl {
 
     void draw_debug(const detail::FrameInput& f, const detail::EdgeList& el,
                     const detail::ClusterSet& cs, const detail::SegmentSet& ss,
-                    const detail::QuadSet& qs) {
+                    const detail::QuadSet& qs, int scale) {
         std::memset(dbg_edges.data(), 0, dbg_edges.bytes());
         std::memset(dbg_clusters.data(), 0, dbg_clusters.bytes());
         for (int y = 0; y < H; y++) {
@@ -264,9 +302,13 @@ struct Detector::Impl {
             detail::draw_line(sv, ss.seg[i].p0, ss.seg[i].p1, 200);
             detail::draw_line(sv, ss.seg[i].p1, ss.seg[i].p1, 255);
         }
-        for (int i = 0; i < qs.count; i++)
-            for (int k = 0; k < 4; k++)
-                detail::draw_line(qv, qs.quad[i].p[k], qs.quad[i].p[(k + 1) & 3], 255);
+        for (int i = 0; i < qs.count; i++) {
+            for (int k = 0; k < 4; k++) {
+                const Vec2& a = qs.quad[i].p[k];
+                const Vec2& b = qs.quad[i].p[(k + 1) & 3];
+                detail::draw_line(qv, {a.x / scale, a.y / scale}, {b.x / scale, b.y / scale}, 255);
+            }
+        }
     }
 };
 
@@ -296,6 +338,8 @@ const DetectorParams& Detector::Impl::checked(const DetectorParams& p) {
         bad("decode_sharpening must be 0..2");
     if (p.threads < 1 || p.threads > 64)
         bad("threads must be 1..64");
+    if (p.decimate < 1 || p.decimate > 4)
+        bad("decimate must be 1..4");
     return p;
 }
 
@@ -321,14 +365,22 @@ Detector& Detector::operator=(Detector&&) noexcept = default;
 
 const std::vector<Detection>& Detector::detect(const GrayView& gray) {
     const Clock::time_point t0 = Clock::now();
+    const int d = impl_->p.decimate;
+    if (d > 1 && gray.width / d >= ZT_MIN_WIDTH && gray.height / d >= ZT_MIN_HEIGHT) {
+        check_planes_args(gray, PlanesOut{});
+        const GrayView small = impl_->decimated(gray, d);
+        impl_->compute_planes(small);
+        impl_->stats.stage_ms[kPlanes] = ms_since(t0);
+        return impl_->run(small, impl_->planes.in(), gray, d);
+    }
     impl_->compute_planes(gray);
     impl_->stats.stage_ms[kPlanes] = ms_since(t0);
-    return impl_->run(gray, impl_->planes.in());
+    return impl_->run(gray, impl_->planes.in(), gray, 1);
 }
 
 const std::vector<Detection>& Detector::detect(const GrayView& gray, const PlanesIn& planes) {
     impl_->stats.stage_ms[kPlanes] = 0;
-    return impl_->run(gray, planes);
+    return impl_->run(gray, planes, gray, 1);
 }
 
 const DetectorParams& Detector::params() const {

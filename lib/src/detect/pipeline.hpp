@@ -319,11 +319,12 @@ struct DecodeSet {
 class DecodeStage {
   public:
     DecodeStage(const DetectorParams& p, const std::vector<TagFamily>& fams, int threads);
-    DecodeSet run(const FrameInput& f, const QuadSet& q, WorkerPool& pool);
+    // coarse_first: decode the fitted corners first and refine only what decodes
+    DecodeSet run(const FrameInput& f, const QuadSet& q, WorkerPool& pool, bool coarse_first);
     size_t bytes() const { return results_.capacity() * sizeof(QuadResult); }
 
   private:
-    void decode_quad(const FrameInput& f, Quad& q, QuadResult* res, int worker);
+    void decode_quad(const FrameInput& f, Quad& q, QuadResult* res, bool coarse_first, int worker);
 
     bool refine_;
     double sharpening_;
