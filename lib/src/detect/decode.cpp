@@ -136,8 +136,10 @@ bool FamilyDecoder::lookup(uint64_t word, int& id, int& hamming) const {
 }
 
 void FamilyDecoder::decode(const GrayView& im, const Vec2 c[4], double sharpening, DecodeScratch& s,
-                           QuadResult& out) const {
+                           QuadResult& out, int* nearest) const {
     out.valid = false;
+    if (nearest)
+        *nearest = 1 << 20;
     const TagFamily& f = *f_;
     const int W = f.width_at_border, T = f.total_width;
     // our corners c[0..3] counter-clockwise on the image = tag (-1,-1),
@@ -230,6 +232,15 @@ void FamilyDecoder::decode(const GrayView& im, const Vec2 c[4], double sharpenin
             best_r = r;
             best_id = id;
             best_h = h;
+        }
+    }
+    if (nearest) {
+        if (best_r >= 0) {
+            *nearest = best_h;
+        } else {
+            for (int r = 0; r < 4; r++)
+                for (uint64_t code : f.codes)
+                    *nearest = std::min(*nearest, popcount64(word[r] ^ code));
         }
     }
     if (best_r < 0)

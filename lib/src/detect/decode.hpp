@@ -41,8 +41,11 @@ class FamilyDecoder {
 
     // c: the quad's corners counter-clockwise on the image, c[0] taken as the
     // tag's (-1, -1) corner before the rotation is known.
+    // nearest, if given: the fewest bits any code in any rotation differs
+    // from the sampled word by, whatever max_hamming (a large number when the
+    // quad cannot be sampled or has the wrong border polarity).
     void decode(const GrayView& im, const Vec2 c[4], double sharpening, DecodeScratch& s,
-                QuadResult& out) const;
+                QuadResult& out, int* nearest = nullptr) const;
 
     // The largest h <= max_hamming whose chance of decoding a random word is
     // at most max_false_accept (0 at least).

@@ -11,6 +11,10 @@
 namespace zt {
 namespace detail {
 
+namespace {
+constexpr int kCoarseSlack = 3;
+}
+
 DecodeStage::DecodeStage(const DetectorParams& p, const std::vector<TagFamily>& fams, int threads)
     : refine_(p.refine_edges), sharpening_(p.decode_sharpening), fams_(&fams) {
     decoders_.reserve(fams.size());
@@ -30,15 +34,18 @@ void DecodeStage::decode_quad(const FrameInput& f, Quad& q, QuadResult* res, boo
     const int nf = static_cast<int>(fams_->size());
     for (int k = 0; k < nf; k++)
         res[k].valid = false;
-    // The fitted corners first: most quads are clutter and fail to decode
-    // there already; only those that decode are refined and decoded again.
-    // (Not for corners from a decimated frame, too coarse to decode small tags.)
+    // The fitted corners first: most quads are clutter, far from every code
+    // there already; only those within kCoarseSlack bits more than the family
+    // corrects are refined and decoded again (a small tag's fitted corners
+    // can be off enough to flip a bit or two that refinement puts right).
+    // Not for corners from a decimated frame, too coarse for small tags.
     bool any = !coarse_first;
     for (int k = 0; k < nf && coarse_first; k++) {
         if ((*fams_)[k].reversed_border != q.light_inside)
             continue;
-        decoders_[k].decode(f.img, q.p, sharpening_, scratch_[worker], res[k]);
-        any |= res[k].valid;
+        int nearest;
+        decoders_[k].decode(f.img, q.p, sharpening_, scratch_[worker], res[k], &nearest);
+        any |= res[k].valid || nearest <= decoders_[k].max_hamming() + kCoarseSlack;
     }
     if (!any || (!refine_ && coarse_first))
         return;
