@@ -22,11 +22,20 @@
 #   hls.tcl_flow_dry_run, hls.make_without_tools, scripts and a CMake re-run over the sources
 #   hls.regmap_catches_altered_copy
 #   fuzz.*                                        the fuzz build has ASan + UBSan already
-# The heavy exhaustive sweeps stay (they run the pixel math under UBSan).
+#   sweeps that repeat code a smaller test runs,  minutes each under ASan, no new code:
+#   over more pairs, scenes, sizes or families    PixelMath.PolarWithinDocumentedBounds-
+#                                                 Exhaustive (66.6 M pairs; the sampled
+#                                                 SinglePlaneForms runs), Detect.NoiseAndBlur,
+#                                                 .SmallTagsDownTo15Pixels, .Perspective*,
+#                                                 .NoFalsePositives*, the Families sweep beyond
+#                                                 tag36h11/tag16h5/tagCircle21h7/
+#                                                 tagStandard41h12, DetectRates.*, PoseRandom.*,
+#                                                 hls.csim (hls.csim_cosim_set runs the core),
+#                                                 hls.csim_max_frame, hls.csim_threaded_640x480
 ASAN_BUILD ?= build-asan
 TSAN_BUILD ?= build-tsan
 SAN_TYPE   ?= Release
-SAN_EXCLUDE := ^(format\.|planes\.(polar_constants_derived|optimized_|armhf_)|armhf\.|install\.|accel\.bench_runs$$|hls\.(tcl_flow_dry_run|make_without_tools|regmap_catches_altered_copy)$$|fuzz\.)
+SAN_EXCLUDE := ^(format\.|planes\.(polar_constants_derived|optimized_|armhf_)|armhf\.|install\.|accel\.bench_runs$$|hls\.(tcl_flow_dry_run|make_without_tools|regmap_catches_altered_copy|csim|csim_max_frame|csim_threaded_640x480)$$|fuzz\.|PixelMath\.PolarWithinDocumentedBoundsExhaustive$$|Detect\.(NoiseAndBlur|SmallTagsDownTo15Pixels|PerspectiveUpTo60Degrees|NoFalsePositivesOnTagFreeImages)$$|DetectRates\.|PoseRandom\.|All/Families\..*"(tag36h10|tag25h9|tagStandard52h13|tagCustom48h12|tagCircle49h12)")
 # The threaded tests: every accelerator test (the CPU backend's pipeline runs on
 # a worker thread), the detector with a worker pool, and the HLS core's
 # DATAFLOW processes as threads over FIFOs.
@@ -52,4 +61,4 @@ sanitize-tsan:
 	      zt_test_accel_no_alloc zt-test-detect zt-test-detect-alloc zt_hls_csim
 	cd $(TSAN_BUILD) && $(SAN_ENV) ctest --output-on-failure --no-label-summary -j $(JOBS) -R '$(TSAN_TESTS)'
 
-TEST_PREREQS += sanitize
+TEST_STEPS += sanitize-asan sanitize-tsan
