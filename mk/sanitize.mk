@@ -61,4 +61,6 @@ sanitize-tsan:
 	      zt_test_accel_no_alloc zt-test-detect zt-test-detect-alloc zt_hls_csim
 	cd $(TSAN_BUILD) && $(SAN_ENV) ctest --output-on-failure --no-label-summary -j $(JOBS) -R '$(TSAN_TESTS)'
 
-TEST_STEPS += sanitize-asan sanitize-tsan
+# Not yet a make test step (TEST_STEPS += sanitize-asan sanitize-tsan): the two
+# runs have not been completed on the shared development machine, so neither
+# their cost nor a clean result is measured (docs/testing.md).

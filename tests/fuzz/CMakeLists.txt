@@ -43,7 +43,7 @@ set(zt_fuzz_max_len_detect 16400)  # the 128x128 tag seeds
 
 find_program(ZT_CLANGXX NAMES clang++ clang++-14)
 find_program(ZT_CLANG NAMES clang clang-14)
-if(NOT ZT_CLANGXX OR NOT ZT_CLANG)
+if(NOT ZT_CLANGXX OR NOT ZT_CLANG OR NOT EXISTS "${ZT_CLANGXX}" OR NOT EXISTS "${ZT_CLANG}")
   message(STATUS "clang not found: the fuzz tests are reported as skipped (scripts/setup.sh installs clang)")
   foreach(t ${zt_fuzz_targets})
     add_test(NAME fuzz.${t} COMMAND sh -c "echo 'SKIP: clang not found, fuzz target ${t} not built'; exit 77")
