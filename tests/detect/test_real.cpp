@@ -130,10 +130,10 @@ TEST(RealFrames, RobotsNoFalseDetection) {
 TEST(RealFrames, CornerTagNoFalseDetection) {
     no_false_detection("corner");
 }
-TEST(RealFrames, DISABLED_StressBoardFindsEveryTagLibapriltagFinds) {
+TEST(RealFrames, StressBoardFindsEveryTagLibapriltagFinds) {
     finds_every_tag("stress");
 }
-TEST(RealFrames, DISABLED_StressBoardNoFalseDetection) {
+TEST(RealFrames, StressBoardNoFalseDetection) {
     no_false_detection("stress");
 }
 
