@@ -16,6 +16,12 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(ZT_CROSS_ARMHF "cross build for armhf (library and tools only)" OFF)
 option(ZT_WERROR "treat warnings as errors in project code" ON)
+# The programs of tools/ (OpenCV); OFF with BUILD_TESTING=OFF builds the library
+# alone, which needs neither OpenCV nor GoogleTest (tests/install checks it).
+option(ZT_TOOLS "build the command-line programs (tools/)" ON)
+if(BUILD_TESTING AND NOT ZT_TOOLS)
+  message(FATAL_ERROR "the tests use the programs' libraries: -DBUILD_TESTING=OFF with -DZT_TOOLS=OFF")
+endif()
 
 include(GNUInstallDirs)
 include(CTest)
@@ -43,7 +49,9 @@ endif()
 
 # Host-only dependencies (not installed for armhf).
 if(NOT ZT_CROSS_ARMHF)
-  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+  if(ZT_TOOLS)
+    find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+  endif()
   if(BUILD_TESTING)
     find_package(GTest REQUIRED)
   endif()
@@ -51,7 +59,9 @@ endif()
 find_package(PkgConfig REQUIRED)
 
 add_subdirectory(lib)
-add_subdirectory(tools)
+if(ZT_TOOLS)
+  add_subdirectory(tools)
+endif()
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

@@ -1,0 +1,16 @@
+# Install and packages (docs/packages.md).
+#
+#   make lib-only     the library alone, without OpenCV or GoogleTest (build/lib-only)
+#   make abi-check    its exported interface against lib/abi/ (abidiff)
+#   make abi-update   record the current interface as the baseline, on purpose
+#   make deb          Debian packages for amd64 and armhf into build/deb/, lintian-checked
+
+LIB_ONLY_BUILD ?= $(BUILD)/lib-only
+ZT_ABI_BASELINE := lib/abi/libzynqtag.so.0.abi
+
+.PHONY: lib-only abi-check abi-update
+
+lib-only:
+	@tests/install/lib_only_build.sh $(CURDIR) $(CURDIR)/$(LIB_ONLY_BUILD) $(JOBS)
+
+TEST_STEPS += lib-only
