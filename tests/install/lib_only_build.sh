@@ -10,6 +10,7 @@ src=$1 build=$2 jobs=${3:-2}
 # ccache's base_dir would make the DWARF's paths relative, and abidw could no
 # longer tell the public headers' types from the others.
 export CCACHE_BASEDIR=
+mkdir -p "$build"
 cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_TESTING=OFF -DZT_TOOLS=OFF \
 	-DZT_PYTHON=OFF -DCMAKE_DISABLE_FIND_PACKAGE_OpenCV=ON -DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON \
 	>"$build.configure.log" 2>&1 || { cat "$build.configure.log"; echo "lib-only: FAIL: configure" >&2; exit 1; }
