@@ -403,3 +403,92 @@ TEST(ThesisFrames, UnityAnglesComeBackWithTheThesisSigns) {
 }
 
 }  // namespace
+
+// The equidistant model against OpenCV's own (cv::fisheye::distortPoints),
+// its Jacobian against finite differences, unproject() as its inverse, and a
+// pose through it.
+TEST(Fisheye, MatchesOpenCVFisheyeAndInverts) {
+    zt::CameraModel cam;
+    cam.fx = 300;
+    cam.fy = 298;
+    cam.cx = 319.5;
+    cam.cy = 239.5;
+    cam.dist.model = zt::Distortion::Model::Equidistant;
+    cam.dist.k1 = -0.02;
+    cam.dist.k2 = 0.01;
+    cam.dist.k3 = -0.004;
+    cam.dist.k4 = 0.001;
+    const cv::Mat K = (cv::Mat_<double>(3, 3) << cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1);
+    const cv::Mat D =
+        (cv::Mat_<double>(1, 4) << cam.dist.k1, cam.dist.k2, cam.dist.k3, cam.dist.k4);
+    for (double x = -1.5; x <= 1.5; x += 0.25)
+        for (double y = -1.2; y <= 1.2; y += 0.3) {
+            std::vector<cv::Point2d> in{{x, y}}, out;
+            cv::fisheye::distortPoints(in, out, K, D);
+            double u, v;
+            cam.project(x, y, u, v);
+            EXPECT_NEAR(u, out[0].x, 1e-9) << x << "," << y;
+            EXPECT_NEAR(v, out[0].y, 1e-9) << x << "," << y;
+            double J[4], a, b, c, d;
+            cam.distort_jacobian(x, y, J);
+            const double h = 1e-6;
+            cam.distort(x + h, y, a, b);
+            cam.distort(x - h, y, c, d);
+            EXPECT_NEAR(J[0], (a - c) / (2 * h), 1e-6);
+            EXPECT_NEAR(J[2], (b - d) / (2 * h), 1e-6);
+            cam.distort(x, y + h, a, b);
+            cam.distort(x, y - h, c, d);
+            EXPECT_NEAR(J[1], (a - c) / (2 * h), 1e-6);
+            EXPECT_NEAR(J[3], (b - d) / (2 * h), 1e-6);
+            double xb, yb;
+            ASSERT_TRUE(cam.unproject(u, v, xb, yb)) << x << "," << y;
+            EXPECT_NEAR(xb, x, 1e-9);
+            EXPECT_NEAR(yb, y, 1e-9);
+        }
+    // the centre: no division by zero
+    double J[4];
+    cam.distort_jacobian(0, 0, J);
+    EXPECT_NEAR(J[0], 1, 1e-12);
+    EXPECT_NEAR(J[1], 0, 1e-12);
+
+    // a pose through the fisheye from corners OpenCV projected
+    const double s = 0.1;
+    const std::vector<cv::Point3d> obj = {
+        {-s / 2, s / 2, 0}, {s / 2, s / 2, 0}, {s / 2, -s / 2, 0}, {-s / 2, -s / 2, 0}};
+    const cv::Vec3d rvec(0.3, -0.5, 0.2), tvec(0.25, -0.1, 0.4);
+    std::vector<cv::Point2d> img;
+    cv::fisheye::projectPoints(obj, img, rvec, tvec, K, D);
+    std::array<zt::Vec2, 4> corners;
+    for (int k = 0; k < 4; ++k)  // to apriltag's pixel convention
+        corners[static_cast<std::size_t>(k)] = {img[static_cast<std::size_t>(k)].x + 0.5,
+                                                img[static_cast<std::size_t>(k)].y + 0.5};
+    const zt::PoseResult p = zt::estimate_tag_pose(corners, s, cam);
+    EXPECT_NEAR(p.best.pose.t[0], tvec[0], 1e-6);
+    EXPECT_NEAR(p.best.pose.t[1], tvec[1], 1e-6);
+    EXPECT_NEAR(p.best.pose.t[2], tvec[2], 1e-6);
+}
+
+TEST(Calibration, RosFisheyeAndUnknownModels) {
+    const std::string head =
+        "image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n"
+        "  data: [300, 0, 319.5, 0, 300, 239.5, 0, 0, 1]\n";
+    const auto cam = zt::parse_opencv_calibration(
+        head +
+            "distortion_model: equidistant\ndistortion_coefficients:\n  rows: 1\n  cols: 4\n"
+            "  data: [-0.02, 0.01, -0.004, 0.001]\n",
+        "fish.yaml");
+    EXPECT_EQ(cam.dist.model, zt::Distortion::Model::Equidistant);
+    EXPECT_EQ(cam.dist.k4, 0.001);
+    EXPECT_EQ(cam.dist.p1, 0);
+    EXPECT_THROW(zt::parse_opencv_calibration(
+                     head + "distortion_model: equidistant\ndistortion_coefficients:\n  rows: 1\n"
+                            "  cols: 5\n  data: [0, 0, 0, 0, 0]\n",
+                     "fish5.yaml"),
+                 zt::InvalidArgument);
+    try {
+        zt::parse_opencv_calibration(head + "distortion_model: 'kannala_brandt8'\n", "kb.yaml");
+        FAIL() << "an unknown model was accepted";
+    } catch (const zt::InvalidArgument& e) {
+        EXPECT_NE(std::string(e.what()).find("kannala_brandt8"), std::string::npos) << e.what();
+    }
+}

@@ -9,3 +9,4 @@ target_include_directories(zynqtag-detect PRIVATE ${OpenCV_INCLUDE_DIRS})
 # the detect mode of zynqtag-bench compares with libapriltag
 target_link_libraries(zynqtag-bench PRIVATE apriltag zt_render)
 target_include_directories(zynqtag-bench SYSTEM PRIVATE /usr/include/apriltag)
+zt_install_program(zynqtag-detect "AprilTag detection on pictures, videos and live input")

@@ -373,9 +373,9 @@ long read_device(const std::string& dev, const Options& o,
 }
 
 int run(Options& o) {
-    o.pose.finish();
     if (o.families.empty())
         o.families.push_back("tag36h11");
+    o.pose.finish(o.families.front());
     zt::tools::make_dirs(o.draw_dir);
     zt::tools::make_dirs(o.debug_dir);
     zt::DetectorParams p;

@@ -1,9 +1,13 @@
 #include "pose_cli.hpp"
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 #include <zynqtag/error.hpp>
 
@@ -83,14 +87,16 @@ void PoseCli::add_options(CLI::App& app) {
         ->excludes("--camera")
         ->group(g);
     app.add_option("--bundle", bundle_path_,
-                   "tag bundle layout (FAMILY ID SIZE X Y Z [RX RY RZ] per line, or "
-                   "apriltag_ros tags.yaml): one pose of the bundle from all of its tags seen; "
+                   "tag bundle layout (FAMILY ID SIZE X Y Z [RX RY RZ] per line), or an "
+                   "apriltag_ros tags.yaml (FILE:NAME picks one of its bundles; its tags are of "
+                   "the first --family): one pose of the bundle from all of its tags seen; "
                    "with --draw, the pose axes are drawn (x red, y green, z blue)")
         ->type_name("FILE")
         ->group(g);
 }
 
-void PoseCli::finish() {
+void PoseCli::finish(const std::string& family) {
+    family_ = family;
     for (const std::string& v : size_specs_) {
         const std::size_t eq = v.find('=');
         if (eq == std::string::npos) {
@@ -123,8 +129,25 @@ void PoseCli::finish() {
         have_camera_ = true;
     }
     if (!bundle_path_.empty()) {
-        bundle_ = read_bundle(bundle_path_);
+        // FILE or FILE:NAME (a bundle of an apriltag_ros tags.yaml)
+        std::string file = bundle_path_, name;
+        const std::size_t colon = bundle_path_.rfind(':');
+        struct stat st;
+        if (colon != std::string::npos && ::stat(bundle_path_.c_str(), &st) != 0) {
+            file = bundle_path_.substr(0, colon);
+            name = bundle_path_.substr(colon + 1);
+        }
+        std::ifstream f(file);
+        if (!f)
+            throw IoError(file + ": cannot open bundle layout");
+        std::ostringstream ss;
+        ss << f.rdbuf();
+        const std::string text = ss.str();
+        bundle_ = parse_bundle(text, file, name, family_);
         have_bundle_ = true;
+        if (is_apriltag_ros_tags(text))  // its standalone tags' sizes, unless given
+            for (const auto& [id, size] : parse_apriltag_ros_tags(text, file, family_).standalone)
+                id_size_.emplace(id, size);
     }
     const bool sizes = default_size_ > 0 || !id_size_.empty() || !family_id_size_.empty();
     if ((sizes || have_bundle_) && !have_camera_)

@@ -27,8 +27,9 @@ class PoseCli {
   public:
     // --tag-size, --camera, --calib, --bundle in their own group of the help.
     void add_options(CLI::App& app);
-    // Checks the combination and reads the files. Throws zt::Error.
-    void finish();
+    // Checks the combination and reads the files; `family` is the one of an
+    // apriltag_ros tags.yaml (which names none). Throws zt::Error.
+    void finish(const std::string& family = "tag36h11");
     bool enabled() const { return have_camera_; }
 
     // Throws IoError, before any work on the frame, when the calibration is
@@ -63,6 +64,7 @@ class PoseCli {
     std::map<int, double> id_size_;
     std::map<std::pair<std::string, int>, double> family_id_size_;
     Bundle bundle_;
+    std::string family_;
     bool have_bundle_ = false;
 };
 

@@ -131,8 +131,25 @@ struct Bundle {
     std::vector<BundleTag> tags;
     const BundleTag* find(const std::string& family, int id) const;
 };
-Bundle read_bundle(const std::string& path);                            // IoError, InvalidArgument
-Bundle parse_bundle(const std::string& text, const std::string& name);  // InvalidArgument
+// read_bundle and parse_bundle also take apriltag_ros's tags.yaml (below):
+// its bundle named `bundle_name`, or its only one when that is empty; tags.yaml
+// names no family (apriltag_ros sets one per node), so its tags get `family`.
+Bundle read_bundle(const std::string& path, const std::string& bundle_name = "",
+                   const std::string& family = "tag36h11");  // IoError, InvalidArgument
+Bundle parse_bundle(const std::string& text, const std::string& name,
+                    const std::string& bundle_name = "",
+                    const std::string& family = "tag36h11");  // InvalidArgument
+
+// apriltag_ros's tags.yaml: standalone_tags [{id, size}] and tag_bundles
+// [{name, layout: [{id, size, x, y, z, qw, qx, qy, qz}]}], flow or block style;
+// the layout pose is the tag frame in the bundle frame (quaternion w first).
+struct AprilTagRosTags {
+    std::vector<std::pair<int, double>> standalone;  // id, size (metres)
+    std::vector<std::pair<std::string, Bundle>> bundles;
+};
+bool is_apriltag_ros_tags(const std::string& text);
+AprilTagRosTags parse_apriltag_ros_tags(const std::string& text, const std::string& name,
+                                        const std::string& family = "tag36h11");
 
 struct BundleObservation {
     std::string family;

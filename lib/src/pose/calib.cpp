@@ -3,6 +3,7 @@
 // image_width, image_height), as cv::FileStorage and OpenCV's calibration
 // sample write them. The library cross-builds for armhf without OpenCV, so it
 // reads them itself; the tests check it against files cv::FileStorage wrote.
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -198,20 +199,63 @@ bool yaml_scalar(const std::string& text, const std::string& name, int& out,
     return true;
 }
 
+// A top-level string value, quotes dropped ("" when absent).
+std::string yaml_string(const std::string& text, const std::string& name) {
+    std::string block;
+    if (!yaml_block(text, name, block))
+        return "";
+    std::string v = trim(block.substr(0, block.find('\n')));
+    const std::size_t hash = v.find(" #");
+    if (hash != std::string::npos)
+        v = trim(v.substr(0, hash));
+    if (v.size() >= 2 && (v.front() == '\'' || v.front() == '"') && v.back() == v.front())
+        v = v.substr(1, v.size() - 2);
+    return v;
+}
+
+// A flat list "name: [a, b, ...]" (a ROS CameraInfo message: K, D).
+Matrix yaml_list(const std::string& text, const std::string& name, const std::string& file) {
+    Matrix m;
+    std::string block;
+    if (!yaml_block(text, name, block))
+        return m;
+    const std::string b = trim(block);
+    if (b.empty() || b.front() != '[')
+        return m;
+    const std::size_t close = b.find(']');
+    if (close == std::string::npos)
+        throw InvalidArgument(file + ": " + name + ": '[' is not closed");
+    m.data = parse_numbers(b.substr(1, close - 1), file + ": " + name);
+    m.rows = 1;
+    m.cols = static_cast<int>(m.data.size());
+    m.found = true;
+    return m;
+}
+
 }  // namespace
 
 CameraModel parse_opencv_calibration(const std::string& text, const std::string& name) {
     const std::string head = trim(text.substr(0, 256));
     const bool xml = head.rfind("<?xml", 0) == 0 || head.rfind("<opencv_storage", 0) == 0;
+    std::string probe;
     const bool yaml =
-        head.rfind("%YAML", 0) == 0 || text.find("camera_matrix:") != std::string::npos;
+        !xml && (head.rfind("%YAML", 0) == 0 || text.find("camera_matrix:") != std::string::npos ||
+                 yaml_block(text, "K", probe));
     if (!xml && !yaml)
-        throw InvalidArgument(name + ": not an OpenCV FileStorage calibration (YAML or XML)");
+        throw InvalidArgument(name +
+                              ": not a calibration (OpenCV YAML or XML, or ROS camera_info YAML)");
     const std::vector<std::string> kK = {"camera_matrix", "cameraMatrix", "K"};
     const std::vector<std::string> kD = {"distortion_coefficients", "dist_coeffs", "distCoeffs",
                                          "D"};
-    const Matrix K = xml ? xml_matrix(text, kK, name) : yaml_matrix(text, kK, name);
-    const Matrix D = xml ? xml_matrix(text, kD, name) : yaml_matrix(text, kD, name);
+    // A ROS CameraInfo message has flat lists: K: [9 values], D: [...].
+    Matrix K = xml ? Matrix{} : yaml_list(text, "K", name);
+    Matrix D = xml ? Matrix{} : yaml_list(text, "D", name);
+    if (K.found && K.data.size() == 9)
+        K.rows = K.cols = 3;
+    if (!K.found)
+        K = xml ? xml_matrix(text, kK, name) : yaml_matrix(text, kK, name);
+    if (!D.found)
+        D = xml ? xml_matrix(text, kD, name) : yaml_matrix(text, kD, name);
     if (!K.found)
         throw InvalidArgument(name + ": no camera_matrix");
     if (K.rows != 3 || K.cols != 3 || K.data.size() != 9)
@@ -227,32 +271,97 @@ CameraModel parse_opencv_calibration(const std::string& text, const std::string&
     cam.cx = k[2];
     cam.fy = k[4];
     cam.cy = k[5];
+
+    // The distortion model: ROS's distortion_model (OpenCV's own files have
+    // none and are radial-tangential).
+    std::string model;
+    if (xml) {
+        std::string body;
+        if (xml_element(text, "distortion_model", body))
+            model = trim(body);
+    } else {
+        model = yaml_string(text, "distortion_model");
+    }
+    for (char& c : model)
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const bool fisheye = model == "equidistant" || model == "fisheye";
+    if (!model.empty() && !fisheye && model != "plumb_bob" && model != "rational_polynomial" &&
+        model != "radtan")
+        throw InvalidArgument(name + ": distortion_model '" + model +
+                              "' is not one zynqtag models (plumb_bob, rational_polynomial, "
+                              "equidistant)");
     if (D.found) {
         const std::size_t n = D.data.size();
-        if (static_cast<int>(n) != D.rows * D.cols || (D.rows != 1 && D.cols != 1))
+        if (n > 0 && (static_cast<int>(n) != D.rows * D.cols || (D.rows != 1 && D.cols != 1)))
             throw InvalidArgument(name + ": distortion_coefficients must be a vector");
-        if (n != 4 && n != 5 && n != 8 && n != 12 && n != 14)
-            throw InvalidArgument(name + ": distortion_coefficients has " + std::to_string(n) +
-                                  " values (OpenCV has 4, 5, 8, 12 or 14)");
-        for (std::size_t i = 5; i < n; ++i)
-            if (D.data[i] != 0)
+        if (fisheye) {
+            if (n != 4)
                 throw InvalidArgument(name +
-                                      ": rational, thin-prism or tilt distortion terms are set; "
-                                      "zynqtag models k1, k2, p1, p2, k3 only");
-        cam.dist.k1 = D.data[0];
-        cam.dist.k2 = D.data[1];
-        cam.dist.p1 = D.data[2];
-        cam.dist.p2 = D.data[3];
-        cam.dist.k3 = n >= 5 ? D.data[4] : 0;
+                                      ": the equidistant model has 4 coefficients (k1..k4), "
+                                      "the file gives " +
+                                      std::to_string(n));
+            cam.dist.model = Distortion::Model::Equidistant;
+            cam.dist.k1 = D.data[0];
+            cam.dist.k2 = D.data[1];
+            cam.dist.k3 = D.data[2];
+            cam.dist.k4 = D.data[3];
+        } else if (n > 0) {
+            if (n != 4 && n != 5 && n != 8 && n != 12 && n != 14)
+                throw InvalidArgument(name + ": distortion_coefficients has " + std::to_string(n) +
+                                      " values (OpenCV has 4, 5, 8, 12 or 14)");
+            for (std::size_t i = 5; i < n; ++i)
+                if (D.data[i] != 0)
+                    throw InvalidArgument(
+                        name +
+                        ": rational, thin-prism or tilt distortion terms are set; "
+                        "zynqtag models k1, k2, p1, p2, k3 (or the equidistant k1..k4) only");
+            cam.dist.k1 = D.data[0];
+            cam.dist.k2 = D.data[1];
+            cam.dist.p1 = D.data[2];
+            cam.dist.p2 = D.data[3];
+            cam.dist.k3 = n >= 5 ? D.data[4] : 0;
+        }
+    } else if (fisheye) {
+        cam.dist.model = Distortion::Model::Equidistant;
     }
     int w = 0, h = 0;
-    const bool hw =
-        xml ? xml_scalar(text, "image_width", w, name) : yaml_scalar(text, "image_width", w, name);
-    const bool hh = xml ? xml_scalar(text, "image_height", h, name)
-                        : yaml_scalar(text, "image_height", h, name);
-    if (hw && hh) {
+    const auto scalar = [&](const char* key, int& out) {
+        return xml ? xml_scalar(text, key, out, name) : yaml_scalar(text, key, out, name);
+    };
+    const bool hw = scalar("image_width", w) || scalar("width", w);
+    const bool hh = scalar("image_height", h) || scalar("height", h);
+    if (hw && hh && w > 0 && h > 0) {
         cam.width = w;
         cam.height = h;
+    }
+    // A ROS CameraInfo's binning and region of interest: the calibration is of
+    // the full sensor, the images are the roi, binned.
+    int bx = 0, by = 0;
+    scalar("binning_x", bx);
+    scalar("binning_y", by);
+    bx = std::max(bx, 1);
+    by = std::max(by, 1);
+    int rx = 0, ry = 0, rw = 0, rh = 0;
+    std::string roi;
+    if (!xml && yaml_block(text, "roi", roi)) {
+        std::string v;
+        if (yaml_field(roi, "x_offset", v))
+            rx = parse_int(trim(v), name + ": roi x_offset");
+        if (yaml_field(roi, "y_offset", v))
+            ry = parse_int(trim(v), name + ": roi y_offset");
+        if (yaml_field(roi, "width", v))
+            rw = parse_int(trim(v), name + ": roi width");
+        if (yaml_field(roi, "height", v))
+            rh = parse_int(trim(v), name + ": roi height");
+    }
+    if (bx > 1 || by > 1 || rw > 0 || rh > 0) {
+        const int full_w = rw > 0 ? rw : cam.width, full_h = rh > 0 ? rh : cam.height;
+        cam.cx = (cam.cx - rx) / bx;
+        cam.cy = (cam.cy - ry) / by;
+        cam.fx /= bx;
+        cam.fy /= by;
+        cam.width = full_w / bx;
+        cam.height = full_h / by;
     }
     try {
         cam.validate();

@@ -1,4 +1,4 @@
-// Pinhole + OpenCV radial-tangential distortion (see camera.hpp).
+// Pinhole + OpenCV radial-tangential or equidistant distortion (see camera.hpp).
 #include "zynqtag/camera.hpp"
 
 #include <cmath>
@@ -11,7 +11,7 @@
 namespace zt {
 
 void CameraModel::validate() const {
-    const double v[] = {fx, fy, cx, cy, dist.k1, dist.k2, dist.p1, dist.p2, dist.k3};
+    const double v[] = {fx, fy, cx, cy, dist.k1, dist.k2, dist.p1, dist.p2, dist.k3, dist.k4};
     for (double x : v)
         if (!std::isfinite(x))
             throw InvalidArgument("camera model: non-finite intrinsic or distortion value");
@@ -20,9 +20,46 @@ void CameraModel::validate() const {
                               std::to_string(fx) + ", fy=" + std::to_string(fy) + ")");
     if (width < 0 || height < 0)
         throw InvalidArgument("camera model: negative image size");
+    if (dist.model == Distortion::Model::Equidistant && (dist.p1 != 0 || dist.p2 != 0))
+        throw InvalidArgument("camera model: the equidistant model has no tangential terms");
+    if (dist.model == Distortion::Model::RadialTangential && dist.k4 != 0)
+        throw InvalidArgument("camera model: k4 is a coefficient of the equidistant model");
 }
 
+const char* Distortion::name(Model m) {
+    return m == Model::Equidistant ? "equidistant" : "plumb_bob";
+}
+
+namespace {
+
+// Equidistant: (xd, yd) = s(r) (x, y), s = theta_d(atan r) / r.
+struct Fisheye {
+    double s, ds_over_r;  // s(r) and s'(r) / r
+};
+
+Fisheye fisheye(const Distortion& d, double r2) {
+    const double r = std::sqrt(r2);
+    if (r < 1e-8) {  // s = 1 + (k1 - 1/3) r^2 + O(r^4)
+        return {1 + (d.k1 - 1.0 / 3) * r2, 2 * (d.k1 - 1.0 / 3)};
+    }
+    const double th = std::atan(r), t2 = th * th;
+    const double poly = 1 + t2 * (d.k1 + t2 * (d.k2 + t2 * (d.k3 + t2 * d.k4)));
+    const double thd = th * poly;
+    const double dthd = 1 + t2 * (3 * d.k1 + t2 * (5 * d.k2 + t2 * (7 * d.k3 + t2 * 9 * d.k4)));
+    const double s = thd / r;
+    const double ds = (dthd / (1 + r2) * r - thd) / r2;
+    return {s, ds / r};
+}
+
+}  // namespace
+
 void CameraModel::distort(double x, double y, double& xd, double& yd) const {
+    if (dist.model == Distortion::Model::Equidistant) {
+        const Fisheye f = fisheye(dist, x * x + y * y);
+        xd = f.s * x;
+        yd = f.s * y;
+        return;
+    }
     const double r2 = x * x + y * y;
     const double radial = 1 + r2 * (dist.k1 + r2 * (dist.k2 + r2 * dist.k3));
     xd = x * radial + 2 * dist.p1 * x * y + dist.p2 * (r2 + 2 * x * x);
@@ -30,6 +67,14 @@ void CameraModel::distort(double x, double y, double& xd, double& yd) const {
 }
 
 void CameraModel::distort_jacobian(double x, double y, double J[4]) const {
+    if (dist.model == Distortion::Model::Equidistant) {
+        const Fisheye f = fisheye(dist, x * x + y * y);
+        J[0] = f.s + f.ds_over_r * x * x;
+        J[1] = f.ds_over_r * x * y;
+        J[2] = J[1];
+        J[3] = f.s + f.ds_over_r * y * y;
+        return;
+    }
     const double r2 = x * x + y * y;
     const double radial = 1 + r2 * (dist.k1 + r2 * (dist.k2 + r2 * dist.k3));
     const double dr = dist.k1 + r2 * (2 * dist.k2 + 3 * dist.k3 * r2);  // d radial / d r2
@@ -76,7 +121,10 @@ bool CameraModel::unproject(double u, double v, double& x, double& y) const {
     return std::abs(ux - xd) + std::abs(uy - yd) < 1e-12;
 }
 
-CameraModel CameraModel::parse(const std::string& spec) {
+CameraModel CameraModel::parse(const std::string& full_spec) {
+    const std::string kFisheye = "equidistant:";
+    const bool fish = full_spec.rfind(kFisheye, 0) == 0;
+    const std::string spec = fish ? full_spec.substr(kFisheye.size()) : full_spec;
     std::vector<double> v;
     std::size_t pos = 0;
     while (pos <= spec.size()) {
@@ -90,6 +138,23 @@ CameraModel CameraModel::parse(const std::string& spec) {
             throw InvalidArgument("--camera '" + spec + "': '" + item + "' is not a number");
         v.push_back(x);
         pos = end + 1;
+    }
+    if (fish) {
+        if (v.size() != 8)
+            throw InvalidArgument("--camera '" + full_spec +
+                                  "': expected equidistant:fx,fy,cx,cy,k1,k2,k3,k4 (8 numbers)");
+        CameraModel cam;
+        cam.fx = v[0];
+        cam.fy = v[1];
+        cam.cx = v[2];
+        cam.cy = v[3];
+        cam.dist.model = Distortion::Model::Equidistant;
+        cam.dist.k1 = v[4];
+        cam.dist.k2 = v[5];
+        cam.dist.k3 = v[6];
+        cam.dist.k4 = v[7];
+        cam.validate();
+        return cam;
     }
     if (v.size() != 4 && v.size() != 8 && v.size() != 9)
         throw InvalidArgument(
