@@ -16,6 +16,8 @@ DEMO_PACKAGES=(
   libopencv-dev libapriltag-dev libeigen3-dev libdrm-dev
   # the programs' command lines and JSON output (tools/common; header-only)
   libcli11-dev nlohmann-json3-dev
+  # the programs' manual pages, generated from --help at build time
+  help2man
 )
 TEST_PACKAGES=(
   # host tests

@@ -23,7 +23,7 @@ version=$(sed -n 's/^project(zynqtag VERSION \([0-9.]*\).*/\1/p' "$(dirname "$0"
 "$bin/zynqtag-render" -o scene.png --tag tag36h11,5,0.1,0.02,0.01,0.5,10,-20,30 --margin 1 ||
 	fail "zynqtag-render"
 
-for p in zynqtag-detect zynqtag-planes; do
+for p in zynqtag-detect zynqtag-planes zynqtag-bench; do
 	run "$bin/$p" --version
 	expect_rc 0 "$p --version"
 	[ "$out" = "$p $version" ] || fail "$p --version printed '$out', expected '$p $version'"
@@ -32,12 +32,40 @@ for p in zynqtag-detect zynqtag-planes; do
 	grep -q "^Usage: $p" out.txt || fail "$p --help: no usage line"
 	grep -q -- "--quiet" out.txt || fail "$p --help: no --quiet"
 	[ -z "$err" ] || fail "$p --help wrote to stderr: $err"
-	run "$bin/$p" --no-such-option scene.png
+	mode=; [ $p = zynqtag-bench ] && mode=pose
+	run "$bin/$p" $mode --no-such-option scene.png
 	expect_rc 2 "$p --no-such-option"
 	grep -q -- "--no-such-option" err.txt || fail "$p: the unknown option is not named: $err"
 	run "$bin/$p"
 	expect_rc 2 "$p without arguments"
 done
+
+# zynqtag-bench: each mode's --help prints its options and runs nothing
+for m in detect pose planes accel real; do
+	run "$bin/zynqtag-bench" $m --help
+	expect_rc 0 "zynqtag-bench $m --help"
+	grep -q "^Usage: zynqtag-bench $m" out.txt || fail "zynqtag-bench $m --help: $out"
+	grep -q "zynqtag-bench $m$" out.txt && fail "zynqtag-bench $m --help ran the bench: $out"
+done
+run "$bin/zynqtag-bench" pose --frames 2
+expect_rc 2 "zynqtag-bench pose --frames 2"
+grep -q -- "--frames: expected an integer in 4..1000000, got '2'" err.txt || fail "bench --frames: $err"
+run "$bin/zynqtag-bench" nosuchmode
+expect_rc 2 "zynqtag-bench nosuchmode"
+# bench JSON: numbers as numbers, no NaN (pose has rows without an angle)
+"$bin/zynqtag-bench" pose --frames 4 --rounds 1 --json >bench.json 2>err.txt
+python3 - bench.json <<'PY' || fail "zynqtag-bench pose --json: $(head -c 400 bench.json)"
+import json, sys
+def no_nan(c):
+    raise ValueError("non-JSON constant " + c)
+r = json.loads(open(sys.argv[1]).read(), parse_constant=no_nan)
+assert r["schema"] == 2 and r["mode"] == "pose", r
+for row in r["rows"]:
+    for k, v in row.items():
+        assert k == "name" or v is None or isinstance(v, (int, float)), (k, v)
+assert isinstance(r["rows"][0]["detected"], int), r["rows"][0]
+assert any(v is None for row in r["rows"] for v in row.values()), "no null for the missing angles"
+PY
 
 # --help does no work: no files written
 run "$bin/zynqtag-planes" --help --out helpdir scene.png

@@ -7,3 +7,9 @@ add_test(NAME install.example_builds_against_installed_package
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR}
           ${CMAKE_CURRENT_SOURCE_DIR}/example)
 set_tests_properties(install.example_builds_against_installed_package PROPERTIES TIMEOUT 300)
+
+# the library alone: -DZT_TOOLS=OFF -DBUILD_TESTING=OFF needs neither OpenCV nor GTest
+add_test(NAME install.library_only_without_opencv_gtest
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/library_only.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/library_only)
+set_tests_properties(install.library_only_without_opencv_gtest PROPERTIES TIMEOUT 1200)

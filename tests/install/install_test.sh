@@ -28,6 +28,17 @@ cfg=$(find "$prefix" -name zynqtagConfig.cmake | head -n1)
 [ -n "$pc" ] && [ -n "$cfg" ] || fail "zynqtag.pc or zynqtagConfig.cmake not installed"
 echo "installed: $lib (SONAME $soname), $pc, $cfg"
 
+# the programs and their manual pages (from --help, by help2man)
+for p in zynqtag-detect zynqtag-planes; do
+	[ -x "$prefix/bin/$p" ] || fail "bin/$p not installed"
+	man=$prefix/share/man/man1/$p.1
+	[ -f "$man" ] || fail "share/man/man1/$p.1 not installed"
+	grep -q '^\.TH' "$man" || fail "$p.1 is not a manual page"
+	grep -q 'quiet' "$man" || fail "$p.1 does not list the options of --help"
+	v=$(LD_LIBRARY_PATH=$(dirname "$lib") "$prefix/bin/$p" --version) || fail "installed $p does not run"
+	echo "installed: bin/$p ($v), share/man/man1/$p.1"
+done
+
 cp -r "$example" "$tmp/src"
 export LD_LIBRARY_PATH=$libdir${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
 

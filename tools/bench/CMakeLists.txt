@@ -6,7 +6,7 @@ if(ZT_CROSS_ARMHF)
 endif()
 file(GLOB zt_bench_modes CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 add_executable(zynqtag-bench bench.cpp ${zt_bench_modes})
-target_link_libraries(zynqtag-bench PRIVATE zynqtag zt_warnings ${OpenCV_LIBS})
+target_link_libraries(zynqtag-bench PRIVATE zynqtag zt_cli zt_media zt_warnings ${OpenCV_LIBS})
 target_include_directories(zynqtag-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
 # Other parts add the libraries their mode needs from their own CMakeLists
 # (tools/detect, tools/render and tests/ are configured after this folder):

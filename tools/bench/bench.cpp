@@ -1,7 +1,8 @@
 // zynqtag-bench's dispatcher, timing and report printing.
 #include "bench.hpp"
 
-#include "../common/json.hpp"
+#include "cli.hpp"
+#include "media.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -13,11 +14,10 @@
 namespace zt::bench {
 namespace {
 
-using zt::tools::json_escape;
-
 struct Mode {
     const char* help;
     ModeFn fn;
+    OptionsFn options;
 };
 
 std::map<std::string, Mode>& modes() {
@@ -25,17 +25,10 @@ std::map<std::string, Mode>& modes() {
     return m;
 }
 
-void usage() {
-    std::fprintf(stderr,
-                 "usage: zynqtag-bench MODE [--json] [--rounds N] [mode options]\nmodes:\n");
-    for (const auto& [name, mode] : modes())
-        std::fprintf(stderr, "  %-8s %s\n", name.c_str(), mode.help);
-}
-
 }  // namespace
 
-Registrar::Registrar(const char* name, const char* help, ModeFn fn) {
-    modes()[name] = {help, fn};
+Registrar::Registrar(const char* name, const char* help, ModeFn fn, OptionsFn options) {
+    modes()[name] = {help, fn, options};
 }
 
 std::vector<Timing> compare(const std::vector<Candidate>& candidates, int rounds) {
@@ -81,30 +74,37 @@ bool Report::all_targets_met() const {
 
 void Report::print(bool json) const {
     if (json) {
-        std::printf("{\"mode\": \"%s\"", json_escape(mode_).c_str());
+        tools::Json j;
+        j["schema"] = tools::kJsonSchema;
+        j["mode"] = mode_;
         for (const auto& [k, v] : info_)
-            std::printf(", \"%s\": \"%s\"", json_escape(k).c_str(), json_escape(v).c_str());
-        std::printf(", \"rows\": [");
-        for (std::size_t i = 0; i < rows_.size(); ++i) {
-            std::printf("%s{\"name\": \"%s\"", i ? ", " : "", json_escape(rows_[i].first).c_str());
-            for (const auto& [col, v] : rows_[i].second)
-                std::printf(", \"%s\": %.6g", json_escape(col).c_str(), v);
-            std::printf("}");
+            j[k] = v;
+        tools::Json rows = tools::Json::array();
+        for (const auto& [name, cols] : rows_) {
+            tools::Json r;
+            r["name"] = name;
+            for (const auto& [col, v] : cols)
+                r[col] = tools::number(v);
+            rows.push_back(std::move(r));
         }
-        std::printf("], \"ratios\": {");
-        for (std::size_t i = 0; i < ratios_.size(); ++i)
-            std::printf("%s\"%s\": %.4g", i ? ", " : "", json_escape(ratios_[i].first).c_str(),
-                        ratios_[i].second);
-        std::printf("}, \"targets\": {");
-        for (std::size_t i = 0; i < targets_.size(); ++i)
-            std::printf("%s\"%s\": %s", i ? ", " : "", json_escape(targets_[i].first).c_str(),
-                        targets_[i].second ? "true" : "false");
-        std::printf("}}\n");
+        j["rows"] = std::move(rows);
+        tools::Json ratios = tools::Json::object();
+        for (const auto& [k, v] : ratios_)
+            ratios[k] = tools::number(v);
+        j["ratios"] = std::move(ratios);
+        tools::Json targets = tools::Json::object();
+        for (const auto& [k, met] : targets_)
+            targets[k] = met;
+        j["targets"] = std::move(targets);
+        tools::print_line(j);
         return;
     }
     std::printf("zynqtag-bench %s\n", mode_.c_str());
     for (const auto& [k, v] : info_)
-        std::printf("  %s: %s\n", k.c_str(), v.c_str());
+        std::printf("  %s: %s\n", k.c_str(),
+                    v.is_string()   ? v.get<std::string>().c_str()
+                    : v.is_number() ? tools::format_number(v.get<double>()).c_str()
+                                    : v.dump().c_str());
     if (!rows_.empty()) {
         std::size_t w = 4;
         for (const auto& r : rows_)
@@ -136,30 +136,32 @@ void Report::print(bool json) const {
 
 int main(int argc, char** argv) {
     using namespace zt::bench;
-    if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
-        usage();
-        return argc < 2 ? 2 : 0;
-    }
-    auto it = modes().find(argv[1]);
-    if (it == modes().end()) {
-        std::fprintf(stderr, "zynqtag-bench: unknown mode '%s'\n", argv[1]);
-        usage();
-        return 2;
-    }
+    zt::tools::quiet_opencv();
+    auto app = zt::tools::make_app("zynqtag-bench",
+                                   "Benchmarks side by side in one run, one MODE at a time; "
+                                   "`zynqtag-bench MODE --help` for a mode's options.");
+    app->require_subcommand(1, 1);
     Args args;
-    for (int i = 2; i < argc; ++i) {
-        if (!std::strcmp(argv[i], "--json")) {
-            args.json = true;
-        } else if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc) {
-            args.rounds = std::atoi(argv[++i]);
-        } else {
-            args.rest.emplace_back(argv[i]);
-        }
+    std::map<CLI::App*, const Mode*> by_app;
+    for (const auto& [name, mode] : modes()) {
+        CLI::App* sub = zt::tools::add_mode(*app, name, mode.help);
+        sub->add_flag("--json", args.json, "print one JSON object (docs/cli.md)");
+        sub->add_option("--rounds", args.rounds, "timing rounds (0: the mode's default)")
+            ->type_name("N")
+            ->check(zt::tools::range(0, 1e6, true));
+        if (mode.options)
+            mode.options(*sub);
+        else
+            sub->allow_extras();
+        by_app[sub] = &mode;
     }
-    try {
-        return it->second.fn(args);
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "zynqtag-bench %s: %s\n", argv[1], e.what());
-        return 1;
-    }
+    app->footer("\nExit status: 0 ok, 1 a run failed or a target was not met, 2 usage.\n");
+    return zt::tools::run(*app, argc, argv, [&] {
+        for (auto& [sub, mode] : by_app)
+            if (sub->parsed()) {
+                args.rest = sub->remaining();
+                return mode->fn(args);
+            }
+        return 2;
+    });
 }

@@ -9,6 +9,12 @@
 #include <utility>
 #include <vector>
 
+#include "output.hpp"
+
+namespace CLI {
+class App;
+}
+
 namespace zt::bench {
 
 struct Args {
@@ -18,13 +24,19 @@ struct Args {
 };
 
 using ModeFn = int (*)(const Args&);
+// Declares a mode's own options on its CLI11 app (tools/common/cli.hpp), bound
+// to the mode's variables; --help lists them. A mode without one gets its
+// arguments in Args::rest.
+using OptionsFn = void (*)(CLI::App&);
 
 struct Registrar {
-    Registrar(const char* name, const char* help, ModeFn fn);
+    Registrar(const char* name, const char* help, ModeFn fn, OptionsFn options = nullptr);
 };
 
 #define ZT_BENCH_MODE(name, help, fn) \
     static const ::zt::bench::Registrar zt_bench_registrar_##fn(name, help, fn)
+#define ZT_BENCH_MODE_OPTIONS(name, help, fn, options) \
+    static const ::zt::bench::Registrar zt_bench_registrar_##fn(name, help, fn, options)
 
 // Timing of one candidate over the rounds, in milliseconds.
 struct Timing {
@@ -54,6 +66,12 @@ class Report {
   public:
     explicit Report(std::string mode) : mode_(std::move(mode)) {}
     void info(const std::string& key, const std::string& value) { info_.emplace_back(key, value); }
+    void info(const std::string& key, const char* value) { info_.emplace_back(key, value); }
+    // A number stays a number in --json (null when not finite).
+    void info(const std::string& key, double value) {
+        info_.emplace_back(key, tools::number(value));
+    }
+    void info(const std::string& key, int value) { info_.emplace_back(key, value); }
     void row(const std::string& name, std::vector<std::pair<std::string, double>> cols) {
         rows_.emplace_back(name, std::move(cols));
     }
@@ -65,7 +83,7 @@ class Report {
 
   private:
     std::string mode_;
-    std::vector<std::pair<std::string, std::string>> info_;
+    std::vector<std::pair<std::string, tools::Json>> info_;
     std::vector<std::pair<std::string, std::vector<std::pair<std::string, double>>>> rows_;
     std::vector<std::pair<std::string, double>> ratios_;
     std::vector<std::pair<std::string, bool>> targets_;

@@ -19,6 +19,7 @@
 #include <zynqtag/error.hpp>
 
 #include "bench.hpp"
+#include "cli.hpp"
 
 namespace {
 
@@ -96,26 +97,40 @@ Result measure(zt::Accelerator& acc, const std::vector<zt::Image<uint8_t>>& fram
     return r;
 }
 
-int run(const zt::bench::Args& args) {
-    int w = 640, h = 480, in_flight = 2, batch = 16;
+struct AccelOptions {
+    std::string size = "640x480";
+    int in_flight = 2, batch = 16;
     std::string device;
-    for (std::size_t i = 0; i < args.rest.size(); ++i) {
-        const std::string& a = args.rest[i];
-        const bool has = i + 1 < args.rest.size();
-        if (a == "--size" && has) {
-            if (std::sscanf(args.rest[++i].c_str(), "%dx%d", &w, &h) != 2)
-                throw zt::InvalidArgument("--size WxH");
-        } else if (a == "--in-flight" && has) {
-            in_flight = std::atoi(args.rest[++i].c_str());
-        } else if (a == "--batch" && has) {
-            batch = std::max(1, std::atoi(args.rest[++i].c_str()));
-        } else if (a == "--device" && has) {
-            device = args.rest[++i];
-        } else {
-            throw zt::InvalidArgument("accel: unknown option '" + a +
-                                      "' (--size WxH, --in-flight N, --batch N, --device PATH)");
-        }
-    }
+} g_opt;
+
+void options(CLI::App& app) {
+    app.add_option("--size", g_opt.size, "frame size")
+        ->type_name("WxH")
+        ->check(CLI::Validator(
+            [](std::string& v) -> std::string {
+                int w = 0, h = 0;
+                char x = 0, extra = 0;
+                return std::sscanf(v.c_str(), "%d%c%d%c", &w, &x, &h, &extra) == 3 && x == 'x' &&
+                               w > 0 && h > 0
+                           ? ""
+                           : "expected WxH (e.g. 640x480), got '" + v + "'";
+            },
+            ""));
+    app.add_option("--in-flight", g_opt.in_flight, "frames queued at once when pipelined")
+        ->type_name("N")
+        ->check(zt::tools::range(1, 32, true));
+    app.add_option("--batch", g_opt.batch, "frames per pipelined round")
+        ->type_name("N")
+        ->check(zt::tools::range(1, 100000, true));
+    app.add_option("--device", g_opt.device, "the zynqtag video device (default: found by name)")
+        ->type_name("PATH");
+}
+
+int run(const zt::bench::Args& args) {
+    int w = 640, h = 480;
+    std::sscanf(g_opt.size.c_str(), "%dx%d", &w, &h);
+    const int in_flight = g_opt.in_flight, batch = g_opt.batch;
+    const std::string device = g_opt.device;
     const int rounds = args.rounds > 0 ? args.rounds : 40;
     std::vector<zt::Image<uint8_t>> frames;
     for (unsigned s = 0; s < 4; ++s)
@@ -123,9 +138,9 @@ int run(const zt::bench::Args& args) {
 
     zt::bench::Report rep("accel");
     rep.info("frame", std::to_string(w) + "x" + std::to_string(h));
-    rep.info("in_flight", std::to_string(in_flight));
-    rep.info("rounds",
-             std::to_string(rounds) + " (pipelined: " + std::to_string(batch) + " frames each)");
+    rep.info("in_flight", in_flight);
+    rep.info("rounds", rounds);
+    rep.info("batch", batch);
     Result cpu{}, dev{};
     bool have_dev = false;
     for (auto kind : {zt::BackendKind::Cpu, zt::BackendKind::V4l2}) {
@@ -170,4 +185,5 @@ int run(const zt::bench::Args& args) {
 
 }  // namespace
 
-ZT_BENCH_MODE("accel", "accelerator API: fps and latency, sync and pipelined, per backend", run);
+ZT_BENCH_MODE_OPTIONS("accel", "accelerator API: fps and latency, sync and pipelined, per backend",
+                      run, options);

@@ -155,7 +155,7 @@ int run(const zt::bench::Args& args) {
     r.info("frames", std::to_string(frames.size()) +
                          " x 640x480 GREY, 5 tag36h11 tags each (zt_render) over clutter");
     r.info("threads", "1 (zynqtag threads=1, apriltag nthreads=1)");
-    r.info("rounds", std::to_string(rounds));
+    r.info("rounds", rounds);
     r.info("tags found over the frames (of " + std::to_string(5 * frames.size()) + ")",
            "zynqtag " + std::to_string(zfound) + ", apriltag d1 " + std::to_string(a1found) +
                ", apriltag d2 " + std::to_string(a2found));

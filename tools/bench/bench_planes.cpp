@@ -73,8 +73,8 @@ int run(const zt::bench::Args& args) {
 
     zt::bench::Report report("planes");
     report.info("frame", "640x480 GREY, sigma 0.8, blur + magnitude + theta planes");
-    report.info("threads", "1");
-    report.info("rounds", std::to_string(rounds));
+    report.info("threads", 1);
+    report.info("rounds", rounds);
     for (std::size_t i = 0; i < candidates.size(); ++i)
         report.row(candidates[i].name, {{"median_ms", t[i].median_ms},
                                         {"min_ms", t[i].min_ms},

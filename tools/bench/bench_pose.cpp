@@ -12,6 +12,7 @@
 #include <string>
 
 #include "bench.hpp"
+#include "cli.hpp"
 #include "pose_eval.hpp"
 #include "zynqtag/error.hpp"
 
@@ -21,20 +22,19 @@
 
 namespace {
 
+int g_frames = 512;
+uint32_t g_seed = 1;
+
+void options(CLI::App& app) {
+    app.add_option("--frames", g_frames, "frames of the randomized set")
+        ->type_name("N")
+        ->check(zt::tools::range(4, 1e6, true));
+    app.add_option("--seed", g_seed, "seed of the randomized set")->type_name("S");
+}
+
 int bench_pose(const zt::bench::Args& args) {
-    int frames = 512;
-    uint32_t seed = 1;
-    for (std::size_t i = 0; i < args.rest.size(); ++i) {
-        const std::string& a = args.rest[i];
-        if (a == "--frames" && i + 1 < args.rest.size())
-            frames = std::atoi(args.rest[++i].c_str());
-        else if (a == "--seed" && i + 1 < args.rest.size())
-            seed = static_cast<uint32_t>(std::atol(args.rest[++i].c_str()));
-        else
-            throw zt::InvalidArgument("pose: unknown option '" + a + "' (--frames N, --seed S)");
-    }
-    if (frames < 4)
-        throw zt::InvalidArgument("pose: --frames must be at least 4");
+    const int frames = g_frames;
+    const uint32_t seed = g_seed;
     zt::bench::Report rep("pose");
     zt::Detector det({"tag36h11"});
 
@@ -160,5 +160,6 @@ int bench_pose(const zt::bench::Args& args) {
 
 }  // namespace
 
-ZT_BENCH_MODE("pose", "pose accuracy: thesis cases + randomized set vs apriltag 3 and OpenCV",
-              bench_pose);
+ZT_BENCH_MODE_OPTIONS("pose",
+                      "pose accuracy: thesis cases + randomized set vs apriltag 3 and OpenCV",
+                      bench_pose, options);

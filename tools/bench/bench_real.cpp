@@ -17,6 +17,7 @@
 #include <zynqtag/family.hpp>
 
 #include "bench.hpp"
+#include "cli.hpp"
 #include "image_sets.hpp"
 
 extern "C" {
@@ -27,27 +28,6 @@ namespace {
 
 using zt::sets::ImageSet;
 using zt::sets::Tag;
-
-const char* kHelp =
-    "usage: zynqtag-bench real [options] [SET|PATH...]\n"
-    "Detection on real and degraded frames: zynqtag against apriltag 3 at quad_decimate 1\n"
-    "and 2 (one thread, the same frames, interleaved rounds; time per frame = minimum of\n"
-    "the rounds). Targets per set: zynqtag finds every tag apriltag 3 at decimate 1 finds,\n"
-    "makes no false detection, and takes no more time than apriltag 3 at decimate 2.\n"
-    "Sets (default: all):\n"
-    "  real:     2024 2023 tag16h5-1280 tag36h11-640 robots corner stress (from --real-dir)\n"
-    "  rendered: render-small-jpeg render-blur render-contrast render-occluded render-large\n"
-    "            render-hd\n"
-    "  PATH      an image file or a folder of images (with --family, --ids)\n"
-    "Options:\n"
-    "  --real-dir DIR   the real frames (default: the build's ../shared/real)\n"
-    "  --family NAME    family of PATH sets (default tag36h11)\n"
-    "  --ids LIST       valid ids of PATH sets, e.g. 1-16 or 0-6,24-30 (default: any)\n"
-    "  --list           print every tag found by one and not the other, and false ones\n"
-    "  --rounds N       timing rounds (default 5)\n"
-    "  --no-timing      counts only\n"
-    "  --json           one JSON object instead of the table\n"
-    "Exit status: 0 if every target is met, 1 if not, 2 for bad arguments.\n";
 
 struct Found {
     std::vector<Tag> tags;    // true detections
@@ -210,38 +190,37 @@ std::string ms(double v) {
     return b;
 }
 
-int run_real(const zt::bench::Args& args) {
+struct RealOptions {
     std::string real_dir = zt::sets::default_real_dir(), family = "tag36h11", ids;
     std::vector<std::string> names;
     bool list = false, no_timing = false;
-    for (std::size_t i = 0; i < args.rest.size(); ++i) {
-        const std::string& a = args.rest[i];
-        auto val = [&]() -> std::string {
-            if (i + 1 >= args.rest.size())
-                throw zt::InvalidArgument(a + " needs a value");
-            return args.rest[++i];
-        };
-        if (a == "-h" || a == "--help") {
-            std::fputs(kHelp, stdout);
-            return 0;
-        } else if (a == "--real-dir") {
-            real_dir = val();
-        } else if (a == "--family") {
-            family = val();
-        } else if (a == "--ids") {
-            ids = val();
-        } else if (a == "--list") {
-            list = true;
-        } else if (a == "--no-timing") {
-            no_timing = true;
-        } else if (!a.empty() && a[0] == '-') {
-            std::fprintf(stderr, "zynqtag-bench real: unknown option '%s' (see --help)\n",
-                         a.c_str());
-            return 2;
-        } else {
-            names.push_back(a);
-        }
-    }
+} g_opt;
+
+void options(CLI::App& app) {
+    app.add_option("SET", g_opt.names,
+                   "sets (default: all). real: 2024 2023 tag16h5-1280 tag36h11-640 robots corner "
+                   "stress (from --real-dir); rendered: render-small-jpeg render-blur "
+                   "render-contrast render-occluded render-large render-hd; or PATH, an image "
+                   "file or a folder of images (with --family, --ids)");
+    app.add_option("--real-dir", g_opt.real_dir, "the real frames")->type_name("DIR");
+    app.add_option("--family", g_opt.family, "family of PATH sets")->type_name("NAME");
+    app.add_option("--ids", g_opt.ids,
+                   "valid ids of PATH sets, e.g. 1-16 or 0-6,24-30 (default: any)")
+        ->type_name("LIST");
+    app.add_flag("--list", g_opt.list,
+                 "print every tag found by one and not the other, and false ones");
+    app.add_flag("--no-timing", g_opt.no_timing, "counts only");
+    app.footer(
+        "\nzynqtag against apriltag 3 at quad_decimate 1 and 2 (one thread, the same frames, "
+        "interleaved rounds; time per frame = minimum of the rounds, 5 rounds by default). "
+        "Targets per set: zynqtag finds every tag apriltag 3 at decimate 1 finds, makes no false "
+        "detection, and takes no more time than apriltag 3 at decimate 2.\n");
+}
+
+int run_real(const zt::bench::Args& args) {
+    const std::string real_dir = g_opt.real_dir, family = g_opt.family, ids = g_opt.ids;
+    std::vector<std::string> names = g_opt.names;
+    const bool list = g_opt.list, no_timing = g_opt.no_timing;
     const std::vector<std::string> real = zt::sets::real_set_names(),
                                    rendered = zt::sets::rendered_set_names();
     if (names.empty()) {
@@ -262,7 +241,8 @@ int run_real(const zt::bench::Args& args) {
 
     zt::bench::Report rep("real");
     rep.info("threads", "1 (zynqtag threads=1, apriltag 3 nthreads=1, its defaults otherwise)");
-    rep.info("rounds", std::to_string(rounds) + " (ms per frame: minimum of the rounds)");
+    rep.info("rounds", rounds);
+    rep.info("time per frame", "minimum of the rounds");
     rep.info("match", "same id, centres closer than a quarter side (>= 3 px)");
     if (!args.json) {
         std::printf(
@@ -331,4 +311,5 @@ int run(const zt::bench::Args& args) {
 
 }  // namespace
 
-ZT_BENCH_MODE("real", "detection on real and degraded frames: zynqtag vs apriltag 3 d1, d2", run);
+ZT_BENCH_MODE_OPTIONS("real", "detection on real and degraded frames: zynqtag vs apriltag 3 d1, d2",
+                      run, options);

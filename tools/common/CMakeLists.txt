@@ -26,3 +26,25 @@ if(NOT ZT_CROSS_ARMHF)
   target_include_directories(zt_media SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(zt_media PUBLIC zynqtag opencv_core opencv_imgcodecs PRIVATE zt_warnings)
 endif()
+
+# zt_install_program(TARGET SUMMARY): `make install` puts the program in bin/
+# and its manual page, generated from --help and --version by help2man, in
+# share/man/man1 (docs/cli.md).
+find_program(ZT_HELP2MAN help2man)
+function(zt_man_page target summary)
+  if(NOT ZT_HELP2MAN OR ZT_CROSS_ARMHF)
+    return()
+  endif()
+  set(man ${CMAKE_BINARY_DIR}/man/${target}.1)
+  add_custom_command(OUTPUT ${man}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/man
+    COMMAND ${ZT_HELP2MAN} --no-info --no-discard-stderr --section 1 --name "${summary}"
+            --output ${man} $<TARGET_FILE:${target}>
+    DEPENDS ${target} VERBATIM)
+  add_custom_target(${target}-man ALL DEPENDS ${man})
+  install(FILES ${man} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endfunction()
+function(zt_install_program target summary)
+  install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  zt_man_page(${target} "${summary}")
+endfunction()

@@ -105,6 +105,10 @@ std::string format_number(double v) {
     if (std::isinf(v))
         return v > 0 ? "inf" : "-inf";
     char buf[40];
+    if (v == std::floor(v) && std::abs(v) < 1e15) {  // whole numbers in full: 1000000
+        std::snprintf(buf, sizeof buf, "%.0f", v);
+        return buf;
+    }
     for (int prec = 1; prec <= 17; ++prec) {
         std::snprintf(buf, sizeof buf, "%.*g", prec, v);
         if (std::strtod(buf, nullptr) == v)

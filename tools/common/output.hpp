@@ -18,9 +18,13 @@ using Json = nlohmann::ordered_json;
 // The layout version of every JSON object the programs print.
 constexpr int kJsonSchema = 2;
 
-// A finite number, or null.
+// A finite number (a whole one as an integer: 33, not 33.0), or null.
 inline Json number(double v) {
-    return std::isfinite(v) ? Json(v) : Json(nullptr);
+    if (!std::isfinite(v))
+        return nullptr;
+    if (v == std::floor(v) && std::abs(v) < 9007199254740992.0)
+        return static_cast<long long>(v);
+    return v;
 }
 
 // v rounded to `decimals` places (timings in ms to the microsecond), or null.
