@@ -31,7 +31,11 @@ zt::CameraModel camera_of(const zt_camera* in, const char* fn) {
     m.fy = c.fy;
     m.cx = c.cx;
     m.cy = c.cy;
-    m.dist = {c.k1, c.k2, c.p1, c.p2, c.k3};
+    m.dist.k1 = c.k1;  // the C API's camera is radial-tangential
+    m.dist.k2 = c.k2;
+    m.dist.p1 = c.p1;
+    m.dist.p2 = c.p2;
+    m.dist.k3 = c.k3;
     m.width = c.width;
     m.height = c.height;
     m.validate();
