@@ -47,14 +47,6 @@ if(ZT_FUZZ)
   return()
 endif()
 
-# The programs (tools/) need OpenCV; the library needs neither OpenCV nor
-# GTest: -DZT_TOOLS=OFF -DBUILD_TESTING=OFF builds and installs libzynqtag
-# alone (tests/install checks it).
-option(ZT_TOOLS "build the command-line programs (tools/; needs OpenCV)" ON)
-if(BUILD_TESTING AND NOT ZT_TOOLS)
-  message(FATAL_ERROR "the tests run the programs: -DBUILD_TESTING=OFF with -DZT_TOOLS=OFF")
-endif()
-
 # Host-only dependencies (not installed for armhf).
 if(NOT ZT_CROSS_ARMHF)
   if(ZT_TOOLS)

@@ -8,8 +8,3 @@ add_test(NAME install.example_builds_against_installed_package
           ${CMAKE_CURRENT_SOURCE_DIR}/example)
 set_tests_properties(install.example_builds_against_installed_package PROPERTIES TIMEOUT 300)
 
-# the library alone: -DZT_TOOLS=OFF -DBUILD_TESTING=OFF needs neither OpenCV nor GTest
-add_test(NAME install.library_only_without_opencv_gtest
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/library_only.sh ${PROJECT_SOURCE_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/library_only)
-set_tests_properties(install.library_only_without_opencv_gtest PROPERTIES TIMEOUT 1200)
