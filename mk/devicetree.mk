@@ -1,4 +1,4 @@
-# Device tree (devicetree/, issue 5): the binding, the board overlays, the QEMU
+# Device tree (devicetree/): the binding, the board overlays, the QEMU
 # virt bench tree, and their validation.
 #
 #   make dtbs         overlays (build/devicetree/*.dtbo) and the VM tree

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Adds the zynqtag model's node to a QEMU virt machine's device tree, for the
-# VM bench (tests/vm/, issue 4).
+# VM bench (tests/vm/).
 #
 #   devicetree/vm/make-vm-dtb.sh [--spi N] [--addr HEX] [--compatible STR]
 #                                [--reset-gpio LINE] [--clock-hz HZ] BASE.dtb OUT.dtb
