@@ -1,4 +1,4 @@
-// The pose options of zynqtag-detect (issue 8), kept out of main.cpp:
+// The pose options of zynqtag-detect, kept out of main.cpp:
 //   --tag-size M | ID=M | FAMILY:ID=M   tag size (metres across the border), repeatable
 //   --camera fx,fy,cx,cy[,k1,k2,p1,p2[,k3]]  intrinsics, OpenCV's pixel convention
 //   --calib FILE                         OpenCV calibration YAML/XML instead

@@ -1,5 +1,5 @@
 #!/bin/sh
-# ACCEL's guest hook of the VM bench (issue 6): libzynqtag's accelerator API
+# ACCEL's guest hook of the VM bench: libzynqtag's accelerator API
 # against the driver's hardware model, run by busybox sh as root in the guest
 # with zynqtag (model), vivid (allocators=1) and vgem loaded. Env from the
 # bench: ZT_KERNEL ZT_VIDEO ZT_VIVID ZT_BIN ZT_MODULE ZT_PDEV.
