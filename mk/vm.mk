@@ -5,10 +5,11 @@
 #   make vm-test                 both kernels
 #   make vm-test KERNELS=6.12    one kernel
 # It needs the host build (build/bin/zynqtag-planes) and, for the guest
-# hooks of tests/vm/guest.d/, the armhf build (make armhf).
+# hooks of tests/vm/guest.d/, the armhf build (make armhf) and node-mavlink
+# (make track-npm, the decoder of the track hook's messages).
 .PHONY: vm-test
 
-vm-test: kernel build armhf
+vm-test: kernel build armhf track-npm
 	tests/vm/run.sh $(KERNELS)
 
 # One kernel per make test step, so each has its own verdict in the summary.

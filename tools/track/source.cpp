@@ -53,6 +53,11 @@ class CameraSource final : public Source {
     explicit CameraSource(const SourceConfig& c) : cfg_(c) { try_open(true); }
 
     Next next(Frame& f, int timeout_ms) override {
+        if (lost_unreported_) {
+            lost_unreported_ = false;
+            return Next::Lost;
+        }
+        retired_.reset();  // the caller has drained what read its buffers
         if (!cap_) {
             if (monotonic_us() < retry_us_) {
                 sleep_ms(std::min<int64_t>(timeout_ms, (retry_us_ - monotonic_us()) / 1000 + 1));
@@ -77,10 +82,11 @@ class CameraSource final : public Source {
             f.gray = cf->luma;
             f.slot = cf->index;
             f.index = static_cast<int64_t>(cf->sequence);
-            f.capture_us = cf->monotonic ? cf->timestamp_us : static_cast<uint64_t>(monotonic_us());
+            f.capture_us = capture_time(*cf);
             return Next::Frame;
         } catch (const Error& e) {
             lost(e.what());
+            lost_unreported_ = false;
             return Next::Lost;
         }
     }
@@ -124,6 +130,24 @@ class CameraSource final : public Source {
         nanosleep(&ts, nullptr);
     }
 
+    // The buffer's own timestamp, unless the driver has none or stamps a time
+    // that has not come yet (a modelled frame clock running ahead, as vivid's
+    // does under emulation): then the dequeue time, said once.
+    uint64_t capture_time(const CaptureFrame& cf) {
+        const auto now = static_cast<uint64_t>(monotonic_us());
+        if (!cf.monotonic)
+            return now;
+        if (cf.timestamp_us <= now)
+            return cf.timestamp_us;
+        if (!warned_ahead_)
+            std::fprintf(stderr,
+                         "zynqtag-track: camera timestamps %.1f ms ahead of the clock: using the "
+                         "dequeue time for such frames\n",
+                         (cf.timestamp_us - now) / 1e3);
+        warned_ahead_ = true;
+        return now;
+    }
+
     void count(const CaptureFrame& cf) {
         frames_in++;
         if (have_seq_ && cf.sequence > last_seq_ + 1)
@@ -162,12 +186,19 @@ class CameraSource final : public Source {
     void lost(const char* why) {
         errors++;
         std::fprintf(stderr, "zynqtag-track: camera failed: %s (reopening)\n", why);
-        cap_.reset();
+        // Zero-copy frames still queued in the accelerator read this source's
+        // buffers: keep them mapped until the caller has seen Lost and
+        // drained (the next call to next()).
+        retired_ = std::move(cap_);
+        lost_unreported_ = true;
         retry_us_ = monotonic_us() + 1000000;
     }
 
     SourceConfig cfg_;
     std::unique_ptr<CaptureSource> cap_;
+    std::unique_ptr<CaptureSource> retired_;  // lost; mapped until the caller drained
+    bool lost_unreported_ = false;
+    bool warned_ahead_ = false;
     int64_t retry_us_ = 0;
     uint32_t last_seq_ = 0;
     bool have_seq_ = false;

@@ -38,9 +38,11 @@ struct SourceConfig {
 class Source {
   public:
     virtual ~Source() = default;
-    // The next frame, waiting at most timeout_ms. Lost: the device failed;
-    // frames handed out before are gone (do not release them); the source
-    // reopens itself on later calls (Timeout until it does).
+    // The next frame, waiting at most timeout_ms. Lost: the device failed
+    // (here or in an earlier release()); frames handed out before must not
+    // be released, but their memory stays mapped until the following call,
+    // so the caller drains whatever still reads them (the accelerator) first.
+    // The source reopens itself on later calls (Timeout until it does).
     virtual Next next(Frame& f, int timeout_ms) = 0;
     // Another frame can be had without waiting.
     virtual bool ready() = 0;

@@ -49,7 +49,18 @@ echo "640x480 DV timings index: ${idx:-none}"
 v4l2-ctl -d $CAP --set-dv-bt-timings index=${idx:-0} && v4l2-ctl -d $OUTN --set-dv-bt-timings index=${idx:-0}
 v4l2-ctl -d $CAP --set-fmt-video=width=640,height=480,pixelformat=GREY
 v4l2-ctl -d $OUTN --set-fmt-video-out=width=640,height=480,pixelformat=GREY
-v4l2-ctl -d $CAP -c loop_video=1 -c osd_text_mode=2
+v4l2-ctl -d $CAP -c osd_text_mode=2
+# The loop: vivid up to 6.7 has a loop_video control; later kernels connect
+# an input to an output with a menu control on the capture node
+# (hdmi_..._is_connected_to), the output's entry chosen from its menu.
+if ! v4l2-ctl -d $CAP -c loop_video=1 2>/dev/null; then
+	v4l2-ctl -d $CAP -L >$out/cap-controls.txt 2>&1
+	ctl=$(awk '/^[ \t]*hdmi_[0-9a-z_]*connected_to /{print $1; exit}' $out/cap-controls.txt)
+	val=$(awk -v c="$ctl" '$1 == c {m=1; next} m && /^[ \t]*[0-9]+: / {if ($0 ~ /[Oo]utput/) {sub(":", "", $1); print $1; exit}} m && !/^[ \t]*[0-9]+: / {m=0}' $out/cap-controls.txt)
+	echo "loop: $ctl=$val"
+	[ -n "$ctl" ] && [ -n "$val" ] && v4l2-ctl -d $CAP -c "$ctl=$val" ||
+		{ cat $out/cap-controls.txt; v4l2-ctl -d $OUTN -L; }
+fi
 v4l2-ctl -d $CAP --get-fmt-video --get-input | grep -E 'Width|Pixel|Input'
 v4l2-ctl -d $OUTN --get-fmt-video-out --get-output | grep -E 'Width|Pixel|Output'
 
