@@ -8,8 +8,9 @@
 //    constructor per C integer type (bool, char, signed char, unsigned char,
 //    short, unsigned short, int, unsigned int, long, unsigned long, ap_slong,
 //    ap_ulong), each keeping the low W bits;
-//  - operator RetType() const, RetType being the smallest of unsigned char
-//    (W <= 8), unsigned short (<= 16), unsigned long (<= 32) and ap_ulong;
+//  - operator RetType() const, RetType being ap_ulong at every width (Xilinx's
+//    retval<AP_MAX((W + 7) / 8, 8), false>::Type: the narrower retval
+//    specialisations exist in ap_int_base.h but AP_MAX never selects them);
 //  - unsigned to_uint() const and ap_ulong to_uint64() const.
 // Code that needs more does not compile here. Arithmetic, logic, shift and
 // comparison operators are deleted: Xilinx's ap_uint defines its own, with
@@ -26,36 +27,11 @@
 typedef signed long long ap_slong;
 typedef unsigned long long ap_ulong;
 
-namespace zt_ap {
-
-// Xilinx's retval<(W + 7) / 8, false>::Type.
-template <int kBytes>
-struct RetType {
-    typedef ap_ulong type;
-};
-template <>
-struct RetType<1> {
-    typedef unsigned char type;
-};
-template <>
-struct RetType<2> {
-    typedef unsigned short type;
-};
-template <>
-struct RetType<3> {
-    typedef unsigned long type;
-};
-template <>
-struct RetType<4> {
-    typedef unsigned long type;
-};
-
-}  // namespace zt_ap
-
 template <int W>
 struct ap_uint {
     static_assert(W >= 1 && W <= 64, "the stand-in covers 1..64 bits");
-    typedef typename zt_ap::RetType<(W + 7) / 8>::type RetType;
+    // Xilinx's retval<AP_MAX((W + 7) / 8, 8), false>::Type, i.e. ap_ulong.
+    typedef ap_ulong RetType;
 
     ap_uint() : v_(0) {}
     template <int W2>

@@ -90,16 +90,55 @@ set(ZT_XILINX_HLS_INCLUDE "" CACHE PATH
     "Xilinx/HLS_arbitrary_Precision_Types/include (default for the csim: $XILINX_HLS/include)")
 set(zt_xilinx_record_check FALSE)
 if(ZT_XILINX_HLS_INCLUDE)
+  # Asked for by name: a wrong path is an error, not a quiet skip.
+  foreach(zt_header hls_stream.h ap_int.h)
+    if(NOT EXISTS "${ZT_XILINX_HLS_INCLUDE}/${zt_header}")
+      message(FATAL_ERROR "ZT_XILINX_HLS_INCLUDE=${ZT_XILINX_HLS_INCLUDE} has no ${zt_header}: "
+                          "give the include/ directory of a checkout of "
+                          "Xilinx/HLS_arbitrary_Precision_Types (or clear it)")
+    endif()
+  endforeach()
   set(zt_xilinx_record_check TRUE)
 elseif(DEFINED ENV{XILINX_HLS})
   set(ZT_XILINX_HLS_INCLUDE "$ENV{XILINX_HLS}/include")
 endif()
 if(ZT_XILINX_HLS_INCLUDE AND EXISTS "${ZT_XILINX_HLS_INCLUDE}/hls_stream.h")
+  # The headers as they are first. The open-source snapshot the record was
+  # written from does not compile with g++ as it is: it declares assignments
+  # from `half` without declaring `half` (xilinx_half_prelude.hpp says how).
+  # Only headers that fail alone and compile with that prelude get it; a Vitis
+  # installation (hls_half.h) compiles alone and never does.
+  include(CheckCXXSourceCompiles)
+  set(zt_xilinx_check_src
+      "#include <ap_int.h>\n#include <hls_stream.h>\nint main() { ap_uint<12> a = 4097; hls::stream<int> s; s.write(a.to_uint()); return s.read() - 1; }\n")
+  set(zt_xilinx_half_prelude ${CMAKE_CURRENT_SOURCE_DIR}/xilinx_half_prelude.hpp)
+  set(CMAKE_REQUIRED_QUIET TRUE)
+  set(CMAKE_REQUIRED_FLAGS "-std=c++14 -isystem ${ZT_XILINX_HLS_INCLUDE}")
+  unset(ZT_XILINX_HEADERS_COMPILE CACHE)
+  check_cxx_source_compiles("${zt_xilinx_check_src}" ZT_XILINX_HEADERS_COMPILE)
+  set(zt_xilinx_prelude_option "")
+  if(NOT ZT_XILINX_HEADERS_COMPILE)
+    set(CMAKE_REQUIRED_FLAGS "${CMAKE_REQUIRED_FLAGS} -include ${zt_xilinx_half_prelude}")
+    unset(ZT_XILINX_HEADERS_COMPILE_WITH_HALF CACHE)
+    check_cxx_source_compiles("${zt_xilinx_check_src}" ZT_XILINX_HEADERS_COMPILE_WITH_HALF)
+    if(NOT ZT_XILINX_HEADERS_COMPILE_WITH_HALF)
+      message(FATAL_ERROR "Xilinx's headers in ${ZT_XILINX_HLS_INCLUDE} do not compile "
+                          "(#include <ap_int.h> and <hls_stream.h>, -std=c++14), not even "
+                          "with ${zt_xilinx_half_prelude}")
+    endif()
+    set(zt_xilinx_prelude_option "SHELL:-include ${zt_xilinx_half_prelude}")
+    message(STATUS "Xilinx's headers in ${ZT_XILINX_HLS_INCLUDE} use `half` without declaring "
+                   "it: built with tests/hls/xilinx_half_prelude.hpp")
+  endif()
+  unset(CMAKE_REQUIRED_FLAGS)
+  unset(CMAKE_REQUIRED_QUIET)
+
   # Xilinx's headers are third-party code: included as system headers, so the
   # project's warning flags apply to the project's code only.
   add_executable(zt_hls_decls_xilinx hls_decls_probe.cpp)
   set_target_properties(zt_hls_decls_xilinx PROPERTIES CXX_STANDARD 14 CXX_EXTENSIONS OFF)
   target_include_directories(zt_hls_decls_xilinx SYSTEM PRIVATE ${ZT_XILINX_HLS_INCLUDE})
+  target_compile_options(zt_hls_decls_xilinx PRIVATE ${zt_xilinx_prelude_option})
   target_link_libraries(zt_hls_decls_xilinx PRIVATE zt_warnings)
   if(zt_xilinx_record_check)
     add_test(NAME hls.xilinx_headers_declare_as_recorded
@@ -109,21 +148,43 @@ if(ZT_XILINX_HLS_INCLUDE AND EXISTS "${ZT_XILINX_HLS_INCLUDE}/hls_stream.h")
               -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_probe.cmake)
     set_tests_properties(hls.xilinx_headers_declare_as_recorded
       PROPERTIES LABELS hls TIMEOUT 60)
+  else()
+    add_test(NAME hls.xilinx_headers_declare_as_recorded COMMAND ${CMAKE_COMMAND} -E echo
+      "Vitis's headers are not the recorded version: compare zt_hls_decls_xilinx by hand")
+    set_tests_properties(hls.xilinx_headers_declare_as_recorded
+      PROPERTIES LABELS hls DISABLED TRUE)
   endif()
 
   add_executable(zt_hls_csim_xilinx zt_core_tb.cpp ${PROJECT_SOURCE_DIR}/hls/zt_core.cpp)
   set_target_properties(zt_hls_csim_xilinx PROPERTIES CXX_STANDARD 14 CXX_EXTENSIONS OFF)
   target_include_directories(zt_hls_csim_xilinx SYSTEM BEFORE PRIVATE ${ZT_XILINX_HLS_INCLUDE})
   target_include_directories(zt_hls_csim_xilinx PRIVATE ${PROJECT_SOURCE_DIR}/hls)
+  target_compile_options(zt_hls_csim_xilinx PRIVATE ${zt_xilinx_prelude_option})
+  # Xilinx's C model reads an uninitialized word: hls::stream<T>::read()
+  # default-constructs its element, and ap_private's default constructor runs
+  # clearUnusedBits() on its own indeterminate value (then the element is
+  # assigned). g++ reports it after inlining into the core's stream reads, past
+  # the system-header exemption. Only this diagnostic, only in this target: the
+  # same core source builds with every zt_warnings error against the stand-ins.
+  target_compile_options(zt_hls_csim_xilinx PRIVATE -Wno-error=maybe-uninitialized
+                         -Wno-maybe-uninitialized)
   target_link_libraries(zt_hls_csim_xilinx PRIVATE zt_shared zt_hls_tb_bridge
                         apriltag::apriltag zt_warnings zt_hls_pragmas)
   target_compile_options(zt_hls_csim_xilinx PRIVATE -O2)
+  # The same cases and the same bit-exact comparison as hls.csim and
+  # hls.csim_max_frame.
   add_test(NAME hls.csim_xilinx_headers COMMAND zt_hls_csim_xilinx --skip max)
-  set_tests_properties(hls.csim_xilinx_headers PROPERTIES LABELS hls TIMEOUT 900)
+  add_test(NAME hls.csim_xilinx_headers_max_frame COMMAND zt_hls_csim_xilinx --only max)
+  set_tests_properties(hls.csim_xilinx_headers hls.csim_xilinx_headers_max_frame
+    PROPERTIES LABELS hls TIMEOUT 900)
 else()
-  add_test(NAME hls.csim_xilinx_headers COMMAND ${CMAKE_COMMAND} -E echo
-    "Xilinx's headers are not installed (XILINX_HLS unset, ZT_XILINX_HLS_INCLUDE empty): skipped")
-  set_tests_properties(hls.csim_xilinx_headers PROPERTIES LABELS hls DISABLED TRUE)
+  # Listed as not run (disabled), never as passed.
+  foreach(zt_test hls.csim_xilinx_headers hls.csim_xilinx_headers_max_frame
+          hls.xilinx_headers_declare_as_recorded)
+    add_test(NAME ${zt_test} COMMAND ${CMAKE_COMMAND} -E echo
+      "Xilinx's headers are not installed (XILINX_HLS unset, ZT_XILINX_HLS_INCLUDE empty): skipped")
+    set_tests_properties(${zt_test} PROPERTIES LABELS hls DISABLED TRUE)
+  endforeach()
 endif()
 
 # The stand-ins behave as the Xilinx types in what the core relies on.

@@ -26,11 +26,14 @@ TEST(ApUint, TruncatesToWidthOnConstruction) {
 }
 
 TEST(ApUint, ConvertsToXilinxsRetType) {
-    // ap_int_base's RetType: retval<(W + 7) / 8, false>::Type.
-    static_assert(std::is_same_v<ap_uint<8>::RetType, unsigned char>);
-    static_assert(std::is_same_v<ap_uint<12>::RetType, unsigned short>);
-    static_assert(std::is_same_v<ap_uint<18>::RetType, unsigned long>);
-    static_assert(std::is_same_v<ap_uint<32>::RetType, unsigned long>);
+    // ap_int_base's RetType: retval<AP_MAX((W + 7) / 8, 8), false>::Type, which is
+    // ap_ulong at every width (ap_int_base.h also has narrower retval
+    // specialisations for 1..4 bytes, but AP_MAX never selects them).
+    static_assert(std::is_same_v<ap_uint<1>::RetType, unsigned long long>);
+    static_assert(std::is_same_v<ap_uint<8>::RetType, unsigned long long>);
+    static_assert(std::is_same_v<ap_uint<12>::RetType, unsigned long long>);
+    static_assert(std::is_same_v<ap_uint<18>::RetType, unsigned long long>);
+    static_assert(std::is_same_v<ap_uint<32>::RetType, unsigned long long>);
     static_assert(std::is_same_v<ap_uint<33>::RetType, unsigned long long>);
     static_assert(std::is_same_v<ap_uint<64>::RetType, unsigned long long>);
     const ap_uint<18> v(200000);
