@@ -106,16 +106,7 @@ struct AccelOptions {
 void options(CLI::App& app) {
     app.add_option("--size", g_opt.size, "frame size")
         ->type_name("WxH")
-        ->check(CLI::Validator(
-            [](std::string& v) -> std::string {
-                int w = 0, h = 0;
-                char x = 0, extra = 0;
-                return std::sscanf(v.c_str(), "%d%c%d%c", &w, &x, &h, &extra) == 3 && x == 'x' &&
-                               w > 0 && h > 0
-                           ? ""
-                           : "expected WxH (e.g. 640x480), got '" + v + "'";
-            },
-            ""));
+        ->check(zt::tools::frame_size());
     app.add_option("--in-flight", g_opt.in_flight, "frames queued at once when pipelined")
         ->type_name("N")
         ->check(zt::tools::range(1, 32, true));

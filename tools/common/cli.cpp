@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <exception>
 
+#include <zynqtag/cpu_planes.hpp>
 #include <zynqtag/error.hpp>
 
 #ifndef ZT_VERSION
@@ -163,6 +164,20 @@ CLI::Validator one_of(const std::vector<std::string>& choices) {
             return "expected one of " + list + ", got '" + s + "'";
         },
         alts);
+}
+
+CLI::Validator frame_size() {
+    return CLI::Validator(
+        [](std::string& s) -> std::string {
+            try {
+                int w = 0, h = 0;
+                parse_frame_size(s, w, h);
+                return {};
+            } catch (const InvalidArgument& e) {
+                return e.what();
+            }
+        },
+        "");
 }
 
 namespace {

@@ -46,6 +46,8 @@ CLI::Validator range(double lo, double hi, bool integer = false);
 CLI::Validator above(double lo);
 // A validator for one of `choices`: "expected one of optimized, reference, got 'fast'".
 CLI::Validator one_of(const std::vector<std::string>& choices);
+// A validator for a frame size "WxH" within the CPU path's limits (zt::parse_frame_size).
+CLI::Validator frame_size();
 
 // The application object of one program, with the common flags added
 // (--version, --quiet) and CLI11's help formatter tuned to familiar tools.

@@ -536,16 +536,7 @@ int main(int argc, char** argv) {
         ->check(zt::tools::range(0, 1e9, true));
     app->add_option("--capture-size", o.capture_size, "frame size asked of a /dev/videoN camera")
         ->type_name("WxH")
-        ->check(CLI::Validator(
-            [](std::string& v) -> std::string {
-                int w = 0, h = 0;
-                char x = 0, extra = 0;
-                return std::sscanf(v.c_str(), "%d%c%d%c", &w, &x, &h, &extra) == 3 && x == 'x' &&
-                               w > 0 && h > 0
-                           ? ""
-                           : "expected WxH (e.g. 640x480), got '" + v + "'";
-            },
-            ""));
+        ->check(zt::tools::frame_size());
     app->add_option("--draw", o.draw_dir,
                     "write each picture with quads, ids, corner order (0 red, 1 green, 2 blue, "
                     "3 yellow) and, with a pose, axes and distance to DIR/NAME-tags.png")

@@ -179,17 +179,7 @@ int main(int argc, char** argv) {
     app->add_option("--gray-raw", gray_raw,
                     "read each IMAGE as raw 8-bit gray of that size instead of a picture")
         ->type_name("WxH")
-        ->check(CLI::Validator(
-            [](std::string& v) -> std::string {
-                try {
-                    int w = 0, h = 0;
-                    zt::parse_frame_size(v, w, h);
-                    return "";
-                } catch (const zt::InvalidArgument& e) {
-                    return e.what();
-                }
-            },
-            ""));
+        ->check(zt::tools::frame_size());
     return zt::tools::run(*app, argc, argv, [&] {
         zt::tools::make_dirs(out);
         int failed = 0;

@@ -864,12 +864,8 @@ void define(CLI::App& app, Options& o) {
                    "camera (/dev/videoN), video file, image, or image sequence (frames/%04d.pgm)");
     app.add_option("--size", o.size, "camera frame size WxH")
         ->capture_default_str()
-        ->check(check("WxH", [](const std::string& v) {
-            int w = 0, h = 0;
-            char c = 0;
-            if (std::sscanf(v.c_str(), "%dx%d%c", &w, &h, &c) != 2 || w < 16 || h < 16)
-                throw InvalidArgument("'" + v + "' is not WxH (e.g. 640x480)");
-        }));
+        ->type_name("WxH")
+        ->check(zt::tools::frame_size());
     app.add_option("--pixel-format", o.pixel_format, "camera format: auto, GREY, YUYV, NV12, NV12M")
         ->capture_default_str()
         ->check(check("FORMAT", [](const std::string& v) { fourcc_from_string(v); }));

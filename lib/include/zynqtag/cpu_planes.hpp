@@ -37,8 +37,8 @@ void check_cpu_frame_size(int width, int height);
 // have the same size within the CPU path's limits and strides that hold a line.
 void check_planes_args(const GrayView& in, const PlanesOut& out);
 
-// "WxH" (e.g. --gray-raw 640x480): decimal sizes within ZT_MIN..ZT_MAX, nothing
-// else. Throws InvalidArgument.
+// "WxH" (e.g. --gray-raw 640x480): decimal sizes within the CPU path's limits
+// (check_cpu_frame_size), nothing else. Throws InvalidArgument.
 void parse_frame_size(const std::string& spec, int& width, int& height);
 
 // A raw 8-bit gray frame of `size` ("WxH", as parse_frame_size) from the first

@@ -29,11 +29,7 @@ void parse_frame_size(const std::string& spec, int& width, int& height) {
     const int h = sep ? parse_dim(spec, pos) : -1;
     if (h < 0 || pos != spec.size())
         throw InvalidArgument("'" + spec + "': expected WxH, e.g. 640x480");
-    if (w < ZT_MIN_WIDTH || w > ZT_MAX_WIDTH || h < ZT_MIN_HEIGHT || h > ZT_MAX_HEIGHT)
-        throw InvalidArgument("'" + spec + "': the frame size is outside " +
-                              std::to_string(ZT_MIN_WIDTH) + "x" + std::to_string(ZT_MIN_HEIGHT) +
-                              ".." + std::to_string(ZT_MAX_WIDTH) + "x" +
-                              std::to_string(ZT_MAX_HEIGHT));
+    check_cpu_frame_size(w, h);
     width = w;
     height = h;
 }
