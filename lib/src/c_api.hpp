@@ -23,6 +23,7 @@ inline thread_local int g_errno = 0;
 
 inline zt_status fail(zt_status s, const char* what, int err) {
     try {
+        g_error.reserve(256);  // once per thread: a usual message then allocates nothing
         g_error = what;
     } catch (...) {
     }

@@ -1,7 +1,8 @@
 // After the first frame of a given size, detection allocates nothing: every
-// malloc family call in the process is counted (glibc's allocator functions
-// interposed here and forwarded to __libc_*), so operator new, std::vector and
-// anything libzynqtag calls are all seen. Also: size changes.
+// malloc family call in the process is counted (tests/common/count_malloc.hpp:
+// glibc's allocator functions interposed and forwarded to __libc_*), so
+// operator new, std::vector and anything libzynqtag calls are all seen. Also:
+// size changes.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -13,57 +14,8 @@
 #include <zynqtag/detector.hpp>
 
 #include "scene.hpp"
-
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-void* __libc_memalign(size_t, size_t);
-void __libc_free(void*);
-}
-
-namespace {
-std::atomic<long> g_allocs{0};
-std::atomic<bool> g_counting{false};
-inline void count() {
-    if (g_counting.load(std::memory_order_relaxed))
-        g_allocs.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-extern "C" {
-void* malloc(size_t n) {
-    count();
-    return __libc_malloc(n);
-}
-void* calloc(size_t a, size_t b) {
-    count();
-    return __libc_calloc(a, b);
-}
-void* realloc(void* p, size_t n) {
-    count();
-    return __libc_realloc(p, n);
-}
-void free(void* p) {
-    __libc_free(p);
-}
-void* memalign(size_t a, size_t n) {
-    count();
-    return __libc_memalign(a, n);
-}
-void* aligned_alloc(size_t a, size_t n) {
-    count();
-    return __libc_memalign(a, n);
-}
-int posix_memalign(void** out, size_t a, size_t n) {
-    count();
-    void* p = __libc_memalign(a, n);
-    if (!p)
-        return ENOMEM;
-    *out = p;
-    return 0;
-}
-}
+// after every system header (it defines malloc and friends)
+#include "../common/count_malloc.hpp"
 
 namespace {
 

@@ -28,3 +28,8 @@ target_compile_definitions(test_pose_cli PRIVATE ZT_RENDER_BIN="$<TARGET_FILE:zy
   ZT_DETECT_BIN="$<TARGET_FILE:zynqtag-detect>")
 add_dependencies(test_pose_cli zynqtag-render zynqtag-detect)
 gtest_discover_tests(test_pose_cli DISCOVERY_TIMEOUT 60 PROPERTIES LABELS pose)
+
+# steady-state heap allocations of the pose paths (interposes malloc: its own program)
+add_executable(test_pose_alloc test_pose_alloc.cpp)
+target_link_libraries(test_pose_alloc PRIVATE zynqtag zt_detect_scene GTest::gtest_main zt_warnings)
+gtest_discover_tests(test_pose_alloc DISCOVERY_TIMEOUT 60 PROPERTIES LABELS pose)

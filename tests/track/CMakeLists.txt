@@ -36,3 +36,16 @@ add_test(NAME track.armhf_same_as_host COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/armhf
   ${CMAKE_BINARY_DIR}/bin ${ZT_TRACK_ARMHF_DIR} ${ZT_QEMU_ARM_TRACK} ${CMAKE_CURRENT_BINARY_DIR}/armhf)
 set_tests_properties(track.armhf_same_as_host PROPERTIES LABELS "track;armhf" TIMEOUT 300
   PASS_REGULAR_EXPRESSION "[1-9][0-9]* passed, 0 failed")
+
+# the frame path allocates nothing: every malloc counted by an LD_PRELOAD'ed
+# counter over two runs of different lengths (not under the sanitizers, whose
+# runtime must come first in the process)
+if(NOT ZT_SANITIZE)
+  add_library(zt_count_malloc_preload MODULE count_malloc_preload.c)
+  target_compile_options(zt_count_malloc_preload PRIVATE -std=gnu11 -Wall -Wextra -Werror)
+  target_link_libraries(zt_count_malloc_preload PRIVATE ${CMAKE_DL_LIBS})
+  add_test(NAME track.no_alloc_per_frame COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_no_alloc.sh
+    ${CMAKE_BINARY_DIR}/bin $<TARGET_FILE:zt_count_malloc_preload> ${CMAKE_CURRENT_BINARY_DIR}/no_alloc)
+  set_tests_properties(track.no_alloc_per_frame PROPERTIES LABELS track TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "[1-9][0-9]* passed, 0 failed")
+endif()

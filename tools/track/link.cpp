@@ -124,7 +124,8 @@ void Link::fail(const char* what, int err) {
     const int64_t t = now_ms();
     if (t - last_report_ms_ >= 1000) {
         last_report_ms_ = t;
-        last_error_ = spec_ + ": " + what + ": " + std::strerror(err);
+        // built in place: no allocation once the string has grown to a message's length
+        last_error_.assign(spec_).append(": ").append(what).append(": ").append(std::strerror(err));
         std::fprintf(stderr, "zynqtag-track: %s (%llu frame(s) lost so far)\n", last_error_.c_str(),
                      static_cast<unsigned long long>(stats_.errors));
     }

@@ -84,10 +84,23 @@ struct Options {
 
 // ---- sizes ------------------------------------------------------------------
 
+// (family, id) keys looked up by a detection's const char* family without
+// making a std::string (no allocation per frame for a long family name).
+struct FamilyIdLess {
+    using is_transparent = void;
+    static const char* name(const std::pair<std::string, int>& k) { return k.first.c_str(); }
+    static const char* name(const std::pair<const char*, int>& k) { return k.first; }
+    template <class A, class B>
+    bool operator()(const A& a, const B& b) const {
+        const int c = std::strcmp(name(a), name(b));
+        return c < 0 || (c == 0 && a.second < b.second);
+    }
+};
+
 struct Sizes {
     double fallback = 0;
     std::map<int, double> by_id;
-    std::map<std::pair<std::string, int>, double> by_family_id;
+    std::map<std::pair<std::string, int>, double, FamilyIdLess> by_family_id;
 };
 
 void parse_size(const std::string& v, Sizes& s) {
@@ -266,7 +279,8 @@ class Tracker {
     bool json_close_ = false;
     std::string backend_desc_;
 
-    // per frame, reused
+    // per frame, reused: kMaxDetections observations kept in place (their
+    // family strings assigned, never re-made), the first nd of a frame used
     std::vector<BundleObservation> seen_;
     PoseResult poses_[kMaxDetections];
     bool posed_[kMaxDetections] = {};
@@ -284,7 +298,7 @@ class Tracker {
 };
 
 double Tracker::size_for(const Detection& d) const {
-    const auto fi = sizes_.by_family_id.find({d.family, d.id});
+    const auto fi = sizes_.by_family_id.find(std::pair<const char*, int>(d.family, d.id));
     if (fi != sizes_.by_family_id.end())
         return fi->second;
     const auto ii = sizes_.by_id.find(d.id);
@@ -324,7 +338,7 @@ void Tracker::setup() {
     if (fam.empty())
         fam.push_back("tag36h11");
     det_ = std::make_unique<Detector>(fam, p);
-    seen_.reserve(kMaxDetections);
+    seen_.resize(kMaxDetections);
 
     for (const std::string& m : o_.mavlink) {
         links_.push_back(std::make_unique<Link>(m));
@@ -494,12 +508,9 @@ void Tracker::finish(Pending& p) {
         std::array<Vec2, 4> c;
         for (int k = 0; k < 4; ++k)
             c[static_cast<std::size_t>(k)] = {d.corners[k][0], d.corners[k][1]};
-        try {
-            poses_[i] = estimate_tag_pose(c, s, cam_);
-            posed_[i] = true;
-        } catch (const InvalidArgument&) {
+        if (!try_estimate_tag_pose(c, s, cam_, {}, poses_[i]))
             continue;
-        }
+        posed_[i] = true;
         double area = 0;
         for (int k = 0; k < 4; ++k)
             area += d.corners[k][0] * d.corners[(k + 1) & 3][1] -
@@ -515,22 +526,18 @@ void Tracker::finish(Pending& p) {
     PoseResult bundle_pose;
     const char* bundle_failure = nullptr;
     if (have_bundle_) {
-        seen_.clear();
         for (int i = 0; i < nd; ++i) {
             const Detection& d = dets[static_cast<std::size_t>(i)];
-            seen_.emplace_back();
-            BundleObservation& ob = seen_.back();
-            ob.family = d.family;
+            BundleObservation& ob = seen_[static_cast<std::size_t>(i)];
+            ob.family.assign(d.family);
             ob.id = d.id;
             for (int k = 0; k < 4; ++k)
                 ob.corners[static_cast<std::size_t>(k)] = {d.corners[k][0], d.corners[k][1]};
         }
-        try {
-            bundle_pose = estimate_bundle_pose(bundle_, seen_, cam_, {}, &bundle_used);
-            bundle_ok = true;
-        } catch (const InvalidArgument& e) {
+        bundle_ok = try_estimate_bundle_pose(bundle_, seen_.data(), static_cast<std::size_t>(nd),
+                                             cam_, {}, bundle_pose, &bundle_used);
+        if (!bundle_ok)
             bundle_failure = "no tag of the bundle seen";
-        }
     }
     const int64_t t_pose = monotonic_us();
 

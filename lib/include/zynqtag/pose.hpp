@@ -16,9 +16,17 @@
 // Corner pixel convention: apriltag 3's (the centre of the top-left pixel is
 // (0.5, 0.5)), as zynqtag's detector reports them; the camera model is in
 // OpenCV's (camera.hpp) and the conversion is done here.
+//
+// Memory. The estimators keep their scratch space per thread, kept from call
+// to call: after the first calls on a thread (and once the largest point set
+// or bundle has been seen), a pose makes no heap allocation. The try_ calls
+// report a failure without an exception, so a frame loop that meets one every
+// frame (no tag of the bundle in view, a tag too small) allocates nothing
+// either; the throwing calls allocate their exception.
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <map>
 #include <string>
 #include <vector>
@@ -71,6 +79,12 @@ struct PoseResult {
 // set) or outside the camera model's valid field, and a bad camera model.
 PoseResult estimate_tag_pose(const std::array<Vec2, 4>& corners, double tag_size,
                              const CameraModel& cam, const PoseOptions& opt = {});
+// The same without exceptions: false when there is no pose, with the reason
+// (the exception's message) in *why when given, valid until the next pose on
+// this thread.
+bool try_estimate_tag_pose(const std::array<Vec2, 4>& corners, double tag_size,
+                           const CameraModel& cam, const PoseOptions& opt, PoseResult& out,
+                           const char** why = nullptr);
 
 // Any object points (metres, object frame) with their image points (apriltag
 // 3's pixel convention), at least 4. Points on one plane use IPPE for the
@@ -130,6 +144,7 @@ struct BundleTag {
 struct Bundle {
     std::vector<BundleTag> tags;
     const BundleTag* find(const std::string& family, int id) const;
+    const BundleTag* find(const char* family, int id) const;  // no std::string made
 };
 // read_bundle and parse_bundle also take apriltag_ros's tags.yaml (below):
 // its bundle named `bundle_name`, or its only one when that is empty; tags.yaml
@@ -161,5 +176,12 @@ struct BundleObservation {
 PoseResult estimate_bundle_pose(const Bundle& bundle, const std::vector<BundleObservation>& seen,
                                 const CameraModel& cam, const PoseOptions& opt = {},
                                 int* used = nullptr);
+// The same over seen[0 .. n) without exceptions: false when there is no pose,
+// with the reason in *why as try_estimate_tag_pose. A caller that keeps its
+// observations in place frame after frame (assigning, not re-creating, their
+// family strings) allocates nothing for them either.
+bool try_estimate_bundle_pose(const Bundle& bundle, const BundleObservation* seen, std::size_t n,
+                              const CameraModel& cam, const PoseOptions& opt, PoseResult& out,
+                              int* used = nullptr, const char** why = nullptr);
 
 }  // namespace zt

@@ -8,12 +8,20 @@
 #include <sstream>
 #include <string>
 
+#include "pose_work.hpp"
 #include "zynqtag/error.hpp"
 #include "zynqtag/pose.hpp"
 
 namespace zt {
 
 const BundleTag* Bundle::find(const std::string& family, int id) const {
+    for (const auto& t : tags)
+        if (t.id == id && t.family == family)
+            return &t;
+    return nullptr;
+}
+
+const BundleTag* Bundle::find(const char* family, int id) const {
     for (const auto& t : tags)
         if (t.id == id && t.family == family)
             return &t;
@@ -266,16 +274,22 @@ Bundle read_bundle(const std::string& path, const std::string& bundle_name,
     return parse_bundle(ss.str(), path, bundle_name, family);
 }
 
-PoseResult estimate_bundle_pose(const Bundle& bundle, const std::vector<BundleObservation>& seen,
-                                const CameraModel& cam, const PoseOptions& opt, int* used) {
-    std::vector<Vec3> obj;
-    std::vector<Vec2> img;
-    std::vector<std::vector<int>> groups;
-    for (const auto& s : seen) {
-        const BundleTag* t = bundle.find(s.family, s.id);
+bool try_estimate_bundle_pose(const Bundle& bundle, const BundleObservation* seen, std::size_t n,
+                              const CameraModel& cam, const PoseOptions& opt, PoseResult& out,
+                              int* used, const char** why) {
+    pose_detail::Work& w = pose_detail::thread_work();
+    if (why)
+        *why = w.failure.text;
+    auto& obj = w.obj;
+    auto& img = w.img;
+    obj.clear();
+    img.clear();
+    w.group_index.clear();
+    w.group_end.clear();
+    for (const BundleObservation* s = seen; s != seen + n; ++s) {
+        const BundleTag* t = bundle.find(s->family, s->id);
         if (!t)
             continue;
-        std::vector<int> g;
         const auto corners = tag_object_corners(t->size);
         for (int k = 0; k < 4; ++k) {
             const auto& c = corners[static_cast<std::size_t>(k)];
@@ -285,17 +299,29 @@ PoseResult estimate_bundle_pose(const Bundle& bundle, const std::vector<BundleOb
                     t->pose.R[static_cast<std::size_t>(3 * r)] * c[0] +
                     t->pose.R[static_cast<std::size_t>(3 * r + 1)] * c[1] +
                     t->pose.t[static_cast<std::size_t>(r)];
-            g.push_back(static_cast<int>(obj.size()));
+            w.group_index.push_back(static_cast<int>(obj.size()));
             obj.push_back(X);
-            img.push_back(s.corners[static_cast<std::size_t>(k)]);
+            img.push_back(s->corners[static_cast<std::size_t>(k)]);
         }
-        groups.push_back(g);
+        w.group_end.push_back(w.group_index.size());
     }
     if (used)
-        *used = static_cast<int>(groups.size());
-    if (groups.empty())
-        throw InvalidArgument("bundle pose: none of the detected tags is in the bundle");
-    return estimate_pose(obj, img, cam, opt, groups);
+        *used = static_cast<int>(w.group_end.size());
+    if (w.group_end.empty()) {
+        w.failure.set("bundle pose: none of the detected tags is in the bundle");
+        return false;
+    }
+    return pose_detail::solve(obj.data(), img.data(), obj.size(), w.group_index.data(),
+                              w.group_end.data(), w.group_end.size(), cam, opt, w, out, w.failure);
+}
+
+PoseResult estimate_bundle_pose(const Bundle& bundle, const std::vector<BundleObservation>& seen,
+                                const CameraModel& cam, const PoseOptions& opt, int* used) {
+    PoseResult out;
+    const char* why = nullptr;
+    if (!try_estimate_bundle_pose(bundle, seen.data(), seen.size(), cam, opt, out, used, &why))
+        throw InvalidArgument(why);
+    return out;
 }
 
 }  // namespace zt

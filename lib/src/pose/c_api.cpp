@@ -2,6 +2,7 @@
 // zt::estimate_bundle_pose.
 #include <zynqtag/zynqtag.h>
 
+#include <cerrno>
 #include <memory>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 
 #include "c_api.hpp"
 
+using zt::capi::fail;
 using zt::capi::guard;
 using zt::capi::null_arg;
 using zt::capi::read_struct;
@@ -17,7 +19,9 @@ using zt::capi::write_struct;
 
 struct zt_bundle {
     zt::Bundle b;
-    mutable std::vector<zt::BundleObservation> seen;  // reused
+    // reused: only grows, its family strings assigned in place (no allocation
+    // once as many detections as ever and the longest family name were seen)
+    mutable std::vector<zt::BundleObservation> seen;
 };
 
 namespace {
@@ -73,10 +77,17 @@ zt_status zt_pose_estimate(const zt_camera* camera, const zt_detection* det, dou
                            zt_pose* pose) {
     if (!camera || !det || !pose)
         return null_arg("zt_pose_estimate");
-    return guard([&] {
+    const char* why = nullptr;
+    bool posed = true;
+    const zt_status s = guard([&] {
         const zt::CameraModel cam = camera_of(camera, "zt_pose_estimate");
-        put(zt::estimate_tag_pose(corners_of(det), tag_size, cam), pose, "zt_pose_estimate");
+        zt::PoseResult r;
+        posed = zt::try_estimate_tag_pose(corners_of(det), tag_size, cam, {}, r, &why);
+        if (posed)
+            put(r, pose, "zt_pose_estimate");
     });
+    // no pose for these corners: an error without an exception (nothing allocated)
+    return s == ZT_OK && !posed ? fail(ZT_ERR_INVALID, why, EINVAL) : s;
 }
 
 zt_status zt_bundle_load(const char* path, zt_bundle** bundle) {
@@ -112,26 +123,35 @@ zt_status zt_pose_estimate_bundle(const zt_camera* camera, const zt_bundle* bund
         *tags_used = 0;
     if (!camera || !bundle || (!dets && n > 0) || !pose)
         return null_arg("zt_pose_estimate_bundle");
-    return guard([&] {
+    const char* why = nullptr;
+    bool posed = true;
+    const zt_status s = guard([&] {
         const zt::CameraModel cam = camera_of(camera, "zt_pose_estimate_bundle");
         auto& seen = bundle->seen;
-        seen.clear();
-        for (int i = 0; i < n; ++i) {
-            if (!dets[i] || !dets[i]->family)
+        const std::size_t count = n > 0 ? static_cast<std::size_t>(n) : 0;
+        if (seen.size() < count)
+            seen.resize(count);
+        for (std::size_t i = 0; i < count; ++i) {
+            const zt_detection* d = dets[i];
+            if (!d || !d->family)
                 throw zt::InvalidArgument("zt_pose_estimate_bundle: detection " +
                                           std::to_string(i) + " is NULL");
-            zt::BundleObservation o;
-            o.family = dets[i]->family;
-            o.id = dets[i]->id;
-            o.corners = corners_of(dets[i]);
-            seen.push_back(o);
+            zt::BundleObservation& o = seen[i];
+            o.family.assign(d->family);
+            o.id = d->id;
+            o.corners = corners_of(d);
         }
         int used = 0;
-        put(zt::estimate_bundle_pose(bundle->b, seen, cam, {}, &used), pose,
-            "zt_pose_estimate_bundle");
-        if (tags_used)
-            *tags_used = used;
+        zt::PoseResult r;
+        posed =
+            zt::try_estimate_bundle_pose(bundle->b, seen.data(), count, cam, {}, r, &used, &why);
+        if (posed) {
+            put(r, pose, "zt_pose_estimate_bundle");
+            if (tags_used)
+                *tags_used = used;
+        }
     });
+    return s == ZT_OK && !posed ? fail(ZT_ERR_INVALID, why, EINVAL) : s;
 }
 
 }  // extern "C"

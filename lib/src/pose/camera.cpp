@@ -6,24 +6,47 @@
 #include <string>
 #include <vector>
 
+#include "pose_work.hpp"
 #include "zynqtag/error.hpp"
 
 namespace zt {
 
-void CameraModel::validate() const {
-    const double v[] = {fx, fy, cx, cy, dist.k1, dist.k2, dist.p1, dist.p2, dist.k3, dist.k4};
+namespace pose_detail {
+
+bool check_camera(const CameraModel& cam, Failure& why) {
+    const Distortion& dist = cam.dist;
+    const double v[] = {cam.fx,  cam.fy,  cam.cx,  cam.cy,  dist.k1,
+                        dist.k2, dist.p1, dist.p2, dist.k3, dist.k4};
     for (double x : v)
-        if (!std::isfinite(x))
-            throw InvalidArgument("camera model: non-finite intrinsic or distortion value");
-    if (!(fx > 0) || !(fy > 0))
-        throw InvalidArgument("camera model: focal lengths must be positive (fx=" +
-                              std::to_string(fx) + ", fy=" + std::to_string(fy) + ")");
-    if (width < 0 || height < 0)
-        throw InvalidArgument("camera model: negative image size");
-    if (dist.model == Distortion::Model::Equidistant && (dist.p1 != 0 || dist.p2 != 0))
-        throw InvalidArgument("camera model: the equidistant model has no tangential terms");
-    if (dist.model == Distortion::Model::RadialTangential && dist.k4 != 0)
-        throw InvalidArgument("camera model: k4 is a coefficient of the equidistant model");
+        if (!std::isfinite(x)) {
+            why.set("camera model: non-finite intrinsic or distortion value");
+            return false;
+        }
+    if (!(cam.fx > 0) || !(cam.fy > 0)) {
+        why.set("camera model: focal lengths must be positive (fx=%f, fy=%f)", cam.fx, cam.fy);
+        return false;
+    }
+    if (cam.width < 0 || cam.height < 0) {
+        why.set("camera model: negative image size");
+        return false;
+    }
+    if (dist.model == Distortion::Model::Equidistant && (dist.p1 != 0 || dist.p2 != 0)) {
+        why.set("camera model: the equidistant model has no tangential terms");
+        return false;
+    }
+    if (dist.model == Distortion::Model::RadialTangential && dist.k4 != 0) {
+        why.set("camera model: k4 is a coefficient of the equidistant model");
+        return false;
+    }
+    return true;
+}
+
+}  // namespace pose_detail
+
+void CameraModel::validate() const {
+    pose_detail::Failure why;
+    if (!pose_detail::check_camera(*this, why))
+        throw InvalidArgument(why.text);
 }
 
 const char* Distortion::name(Model m) {

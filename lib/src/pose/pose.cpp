@@ -5,19 +5,41 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <limits>
-#include <string>
 
+#include "pose_work.hpp"
 #include "zynqtag/error.hpp"
 
 namespace zt {
+
+namespace pose_detail {
+
+void Failure::set(const char* fmt, ...) {
+    va_list ap;
+    va_start(ap, fmt);
+    std::vsnprintf(text, sizeof text, fmt, ap);
+    va_end(ap);
+}
+
+Work& thread_work() {
+    thread_local Work w;
+    return w;
+}
+
+}  // namespace pose_detail
+
 namespace {
 
 using Eigen::Matrix2d;
 using Eigen::Matrix3d;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
-using Mat6 = Eigen::Matrix<double, 6, 6>;
+using pose_detail::Failure;
+using pose_detail::Mat6;
+using pose_detail::Solution;
+using pose_detail::Work;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -159,9 +181,9 @@ Vector3d translation_for(const Matrix3d& R, const std::vector<Vector3d>& X,
 
 struct Problem {
     const CameraModel& cam;
-    std::vector<Vector3d> X;   // object points
-    std::vector<Vector2d> m;   // observations, pixels, OpenCV convention
-    std::vector<Vector2d> xn;  // observations, undistorted normalized
+    const std::vector<Vector3d>& X;   // object points
+    const std::vector<Vector2d>& m;   // observations, pixels, OpenCV convention
+    const std::vector<Vector2d>& xn;  // observations, undistorted normalized
 };
 
 // Sum of squared residuals (pixels) and, when H and g are given, the
@@ -206,14 +228,6 @@ bool evaluate(const Problem& pb, const Matrix3d& R, const Vector3d& t, double& c
     }
     return true;
 }
-
-struct Solution {
-    Matrix3d R;
-    Vector3d t;
-    double rms = kInf;
-    int iters = 0;
-    Mat6 JtJ = Mat6::Zero();
-};
 
 double rms_of(const Problem& pb, const Matrix3d& R, const Vector3d& t) {
     double cost;
@@ -269,18 +283,17 @@ Solution refine(const Problem& pb, Matrix3d R, Vector3d t, const PoseOptions& op
     return s;
 }
 
-// The two IPPE starts for a set of coplanar object points.
-std::vector<std::pair<Matrix3d, Vector3d>> planar_starts(const Problem& pb,
-                                                         const std::vector<int>& idx) {
-    std::vector<std::pair<Matrix3d, Vector3d>> out;
+// The two IPPE starts for a set of coplanar object points (idx[0 .. count)),
+// appended to w.starts.
+void planar_starts(const Problem& pb, const int* idx, std::size_t count, Work& w) {
     // A frame on the points' plane: centroid and principal axes.
     Vector3d c = Vector3d::Zero();
-    for (int i : idx)
-        c += pb.X[static_cast<std::size_t>(i)];
-    c /= static_cast<double>(idx.size());
+    for (std::size_t j = 0; j < count; ++j)
+        c += pb.X[static_cast<std::size_t>(idx[j])];
+    c /= static_cast<double>(count);
     Matrix3d C = Matrix3d::Zero();
-    for (int i : idx) {
-        const Vector3d d = pb.X[static_cast<std::size_t>(i)] - c;
+    for (std::size_t j = 0; j < count; ++j) {
+        const Vector3d d = pb.X[static_cast<std::size_t>(idx[j])] - c;
         C += d * d.transpose();
     }
     Eigen::SelfAdjointEigenSolver<Matrix3d> es(C);
@@ -288,24 +301,28 @@ std::vector<std::pair<Matrix3d, Vector3d>> planar_starts(const Problem& pb,
     B.col(0) = es.eigenvectors().col(2);
     B.col(1) = es.eigenvectors().col(1);
     B.col(2) = B.col(0).cross(B.col(1));
-    std::vector<Vector2d> P, p;
-    std::vector<Vector3d> Xl;
-    for (int i : idx) {
-        const Vector3d l = B.transpose() * (pb.X[static_cast<std::size_t>(i)] - c);
+    std::vector<Vector2d>& P = w.P;
+    std::vector<Vector2d>& p = w.p;
+    std::vector<Vector3d>& Xl = w.Xl;
+    P.clear();
+    p.clear();
+    Xl.clear();
+    for (std::size_t j = 0; j < count; ++j) {
+        const std::size_t i = static_cast<std::size_t>(idx[j]);
+        const Vector3d l = B.transpose() * (pb.X[i] - c);
         P.emplace_back(l.x(), l.y());
         Xl.emplace_back(l.x(), l.y(), 0);
-        p.push_back(pb.xn[static_cast<std::size_t>(i)]);
+        p.push_back(pb.xn[i]);
     }
     Matrix3d R1, R2;
     if (!ippe_rotations(homography(P, p), R1, R2))
-        return out;
-    for (const Matrix3d& Rl : {R1, R2}) {
-        const Vector3d tl = translation_for(Rl, Xl, p);
+        return;
+    for (const Matrix3d* Rl : {&R1, &R2}) {
+        const Vector3d tl = translation_for(*Rl, Xl, p);
         // Back to the object frame: Xc = Rl B^T (X - c) + tl.
-        const Matrix3d R = Rl * B.transpose();
-        out.emplace_back(R, tl - R * c);
+        const Matrix3d R = *Rl * B.transpose();
+        w.starts.emplace_back(R, tl - R * c);
     }
-    return out;
 }
 
 double rotation_angle(const Matrix3d& A, const Matrix3d& B) {
@@ -313,12 +330,202 @@ double rotation_angle(const Matrix3d& A, const Matrix3d& B) {
     return std::acos(c);
 }
 
-void check_finite(double v, const char* what) {
-    if (!std::isfinite(v))
-        throw InvalidArgument(std::string("pose: non-finite ") + what);
+bool finite(const double* v, int n, const char* what, Failure& why) {
+    for (int k = 0; k < n; ++k)
+        if (!std::isfinite(v[k])) {
+            why.set("pose: non-finite %s", what);
+            return false;
+        }
+    return true;
+}
+
+// The checks of a tag's corners and size before its pose.
+bool check_tag(const std::array<Vec2, 4>& corners, double tag_size, Failure& why) {
+    if (!(tag_size > 0) || !std::isfinite(tag_size)) {
+        why.set("pose: tag size must be a positive number of metres, got %f", tag_size);
+        return false;
+    }
+    for (const auto& p : corners)
+        if (!finite(p.data(), 2, "corner", why))
+            return false;
+    // The quad must be convex with corners in one turning direction, no three
+    // (nearly) collinear, and not tiny.
+    double area2 = 0, min_side = kInf;
+    int sign = 0;
+    for (int i = 0; i < 4; ++i) {
+        const auto& a = corners[static_cast<std::size_t>(i)];
+        const auto& b = corners[static_cast<std::size_t>((i + 1) % 4)];
+        const auto& d = corners[static_cast<std::size_t>((i + 2) % 4)];
+        const double e1x = b[0] - a[0], e1y = b[1] - a[1], e2x = d[0] - b[0], e2y = d[1] - b[1];
+        const double l1 = std::hypot(e1x, e1y), l2 = std::hypot(e2x, e2y);
+        min_side = std::min(min_side, l1);
+        const double cr = e1x * e2y - e1y * e2x;
+        // sin of the turning angle at b: below sin(2 deg) the corners are collinear.
+        if (!(std::abs(cr) > 0.035 * l1 * l2)) {
+            why.set("pose: tag corners are collinear or coincide");
+            return false;
+        }
+        const int sg = cr > 0 ? 1 : -1;
+        if (sign != 0 && sg != sign) {
+            why.set("pose: tag corners do not form a convex quadrilateral");
+            return false;
+        }
+        sign = sg;
+        area2 += a[0] * b[1] - a[1] * b[0];
+    }
+    if (min_side < 2.0 || std::abs(area2) / 2 < 16.0) {
+        why.set("pose: tag is too small in the image (side %f px) for a pose", min_side);
+        return false;
+    }
+    return true;
 }
 
 }  // namespace
+
+namespace pose_detail {
+
+bool solve(const Vec3* object, const Vec2* image, std::size_t n, const int* group_index,
+           const std::size_t* group_end, std::size_t ngroups, const CameraModel& cam,
+           const PoseOptions& opt, Work& w, PoseResult& out, Failure& why) {
+    if (!check_camera(cam, why))
+        return false;
+    if (n < 4) {
+        why.set("pose: need at least 4 points, got %zu", n);
+        return false;
+    }
+    if (opt.max_iterations < 0 || !(opt.corner_sigma_px >= 0)) {
+        why.set("pose: bad options");
+        return false;
+    }
+    w.X.clear();
+    w.m.clear();
+    w.xn.clear();
+    const Problem pb{cam, w.X, w.m, w.xn};
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!finite(object[i].data(), 3, "object point", why) ||
+            !finite(image[i].data(), 2, "image point", why))
+            return false;
+        const double u = image[i][0] - kApriltagPixelOffset, v = image[i][1] - kApriltagPixelOffset;
+        if (cam.width > 0 && cam.height > 0 &&
+            (image[i][0] < 0 || image[i][1] < 0 || image[i][0] > cam.width ||
+             image[i][1] > cam.height)) {
+            why.set("pose: image point (%f, %f) is outside the %dx%d image", image[i][0],
+                    image[i][1], cam.width, cam.height);
+            return false;
+        }
+        double x, y;
+        if (!cam.unproject(u, v, x, y)) {
+            why.set("pose: image point outside the camera model's valid field");
+            return false;
+        }
+        w.X.emplace_back(object[i][0], object[i][1], object[i][2]);
+        w.m.emplace_back(u, v);
+        w.xn.emplace_back(x, y);
+    }
+
+    // Planar or not: the smallest principal spread of the object points.
+    std::vector<int>& all = w.all;
+    all.resize(n);
+    for (std::size_t i = 0; i < all.size(); ++i)
+        all[i] = static_cast<int>(i);
+    Vector3d c = Vector3d::Zero();
+    for (const auto& X : pb.X)
+        c += X;
+    c /= static_cast<double>(pb.X.size());
+    Matrix3d C = Matrix3d::Zero();
+    for (const auto& X : pb.X)
+        C += (X - c) * (X - c).transpose();
+    const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Matrix3d>(C).eigenvalues();
+    if (!(ev(1) > 1e-18 * std::max(1.0, ev(2)))) {
+        why.set("pose: object points are collinear or coincide");
+        return false;
+    }
+    const bool planar = ev(0) <= 1e-12 * ev(2);
+
+    auto& starts = w.starts;
+    starts.clear();
+    if (planar) {
+        planar_starts(pb, all.data(), all.size(), w);
+    } else {
+        if (ngroups == 0) {
+            why.set("pose: non-planar object points need planar groups");
+            return false;
+        }
+        for (std::size_t k = 0; k < ngroups; ++k) {
+            const std::size_t begin = k ? group_end[k - 1] : 0, size = group_end[k] - begin;
+            if (size < 4)
+                continue;
+            const int* g = group_index + begin;
+            for (std::size_t j = 0; j < size; ++j)
+                if (g[j] < 0 || static_cast<std::size_t>(g[j]) >= pb.X.size()) {
+                    why.set("pose: group index out of range");
+                    return false;
+                }
+            planar_starts(pb, g, size, w);
+        }
+    }
+    if (starts.empty()) {
+        why.set("pose: degenerate image points (no homography)");
+        return false;
+    }
+
+    // Refine the starts (best first), keep distinct minima.
+    auto& order = w.order;
+    order.clear();
+    for (std::size_t i = 0; i < starts.size(); ++i)
+        order.emplace_back(rms_of(pb, starts[i].first, starts[i].second), i);
+    std::sort(order.begin(), order.end());
+    if (order.size() > 6)
+        order.resize(6);
+    auto& sols = w.sols;
+    sols.clear();
+    for (const auto& [rms0, i] : order) {
+        if (!std::isfinite(rms0))
+            continue;  // a start behind the camera
+        Solution r = refine(pb, starts[i].first, starts[i].second, opt);
+        if (!std::isfinite(r.rms))
+            continue;
+        bool dup = false;
+        for (auto& o : sols) {
+            if (rotation_angle(o.R, r.R) < 1e-6 && (o.t - r.t).norm() < 1e-9 * (1 + o.t.norm())) {
+                dup = true;
+                if (r.rms < o.rms)
+                    o = r;
+            }
+        }
+        if (!dup)
+            sols.push_back(r);
+    }
+    if (sols.empty()) {
+        why.set("pose: no solution in front of the camera");
+        return false;
+    }
+    std::sort(sols.begin(), sols.end(),
+              [](const Solution& a, const Solution& b) { return a.rms < b.rms; });
+
+    out = PoseResult{};
+    out.best = {to_pose(sols[0].R, sols[0].t), sols[0].rms, true};
+    out.iterations = sols[0].iters;
+    if (sols.size() > 1)
+        out.alt = {to_pose(sols[1].R, sols[1].t), sols[1].rms, true};
+    // Covariance sigma^2 (J^T J)^-1, by eigen-decomposition (pseudo-inverse
+    // when a direction is unobservable).
+    Eigen::SelfAdjointEigenSolver<Mat6> es(sols[0].JtJ);
+    Mat6 inv = Mat6::Zero();
+    const double emax = es.eigenvalues().maxCoeff();
+    for (int k = 0; k < 6; ++k) {
+        const double e = es.eigenvalues()(k);
+        if (e > 1e-15 * emax)
+            inv += es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose() / e;
+    }
+    inv *= opt.corner_sigma_px * opt.corner_sigma_px;
+    for (int r = 0; r < 6; ++r)
+        for (int k = 0; k < 6; ++k)
+            out.covariance[static_cast<std::size_t>(6 * r + k)] = inv(r, k);
+    return true;
+}
+
+}  // namespace pose_detail
 
 RigidPose RigidPose::inverse() const {
     const Matrix3d Rm = to_eigen(R);
@@ -340,166 +547,56 @@ std::array<Vec3, 4> tag_object_corners(double s) {
 PoseResult estimate_pose(const std::vector<Vec3>& object, const std::vector<Vec2>& image,
                          const CameraModel& cam, const PoseOptions& opt,
                          const std::vector<std::vector<int>>& groups) {
-    cam.validate();
+    Work& w = pose_detail::thread_work();
+    Failure& why = w.failure;
+    if (!pose_detail::check_camera(cam, why))
+        throw InvalidArgument(why.text);
     if (object.size() != image.size())
         throw InvalidArgument("pose: object and image point counts differ");
-    if (object.size() < 4)
-        throw InvalidArgument("pose: need at least 4 points, got " + std::to_string(object.size()));
-    if (opt.max_iterations < 0 || !(opt.corner_sigma_px >= 0))
-        throw InvalidArgument("pose: bad options");
-    Problem pb{cam, {}, {}, {}};
-    for (std::size_t i = 0; i < object.size(); ++i) {
-        for (double v : object[i])
-            check_finite(v, "object point");
-        for (double v : image[i])
-            check_finite(v, "image point");
-        const double u = image[i][0] - kApriltagPixelOffset, v = image[i][1] - kApriltagPixelOffset;
-        if (cam.width > 0 && cam.height > 0 &&
-            (image[i][0] < 0 || image[i][1] < 0 || image[i][0] > cam.width ||
-             image[i][1] > cam.height))
-            throw InvalidArgument("pose: image point (" + std::to_string(image[i][0]) + ", " +
-                                  std::to_string(image[i][1]) + ") is outside the " +
-                                  std::to_string(cam.width) + "x" + std::to_string(cam.height) +
-                                  " image");
-        double x, y;
-        if (!cam.unproject(u, v, x, y))
-            throw InvalidArgument("pose: image point outside the camera model's valid field");
-        pb.X.emplace_back(object[i][0], object[i][1], object[i][2]);
-        pb.m.emplace_back(u, v);
-        pb.xn.emplace_back(x, y);
+    w.group_index.clear();
+    w.group_end.clear();
+    for (const auto& g : groups) {
+        w.group_index.insert(w.group_index.end(), g.begin(), g.end());
+        w.group_end.push_back(w.group_index.size());
     }
-
-    // Planar or not: the smallest principal spread of the object points.
-    std::vector<int> all(object.size());
-    for (std::size_t i = 0; i < all.size(); ++i)
-        all[i] = static_cast<int>(i);
-    Vector3d c = Vector3d::Zero();
-    for (const auto& X : pb.X)
-        c += X;
-    c /= static_cast<double>(pb.X.size());
-    Matrix3d C = Matrix3d::Zero();
-    for (const auto& X : pb.X)
-        C += (X - c) * (X - c).transpose();
-    const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Matrix3d>(C).eigenvalues();
-    if (!(ev(1) > 1e-18 * std::max(1.0, ev(2))))
-        throw InvalidArgument("pose: object points are collinear or coincide");
-    const bool planar = ev(0) <= 1e-12 * ev(2);
-
-    std::vector<std::pair<Matrix3d, Vector3d>> starts;
-    if (planar) {
-        starts = planar_starts(pb, all);
-    } else {
-        if (groups.empty())
-            throw InvalidArgument("pose: non-planar object points need planar groups");
-        for (const auto& g : groups) {
-            if (g.size() < 4)
-                continue;
-            for (int i : g)
-                if (i < 0 || static_cast<std::size_t>(i) >= pb.X.size())
-                    throw InvalidArgument("pose: group index out of range");
-            const auto s = planar_starts(pb, g);
-            starts.insert(starts.end(), s.begin(), s.end());
-        }
-    }
-    if (starts.empty())
-        throw InvalidArgument("pose: degenerate image points (no homography)");
-
-    // Refine the starts (best first), keep distinct minima.
-    std::vector<std::pair<double, std::size_t>> order;
-    for (std::size_t i = 0; i < starts.size(); ++i)
-        order.emplace_back(rms_of(pb, starts[i].first, starts[i].second), i);
-    std::sort(order.begin(), order.end());
-    if (order.size() > 6)
-        order.resize(6);
-    std::vector<Solution> sols;
-    for (const auto& [rms0, i] : order) {
-        if (!std::isfinite(rms0))
-            continue;  // a start behind the camera
-        Solution r = refine(pb, starts[i].first, starts[i].second, opt);
-        if (!std::isfinite(r.rms))
-            continue;
-        bool dup = false;
-        for (auto& o : sols) {
-            if (rotation_angle(o.R, r.R) < 1e-6 && (o.t - r.t).norm() < 1e-9 * (1 + o.t.norm())) {
-                dup = true;
-                if (r.rms < o.rms)
-                    o = r;
-            }
-        }
-        if (!dup)
-            sols.push_back(r);
-    }
-    if (sols.empty())
-        throw InvalidArgument("pose: no solution in front of the camera");
-    std::sort(sols.begin(), sols.end(),
-              [](const Solution& a, const Solution& b) { return a.rms < b.rms; });
-
     PoseResult out;
-    out.best = {to_pose(sols[0].R, sols[0].t), sols[0].rms, true};
-    out.iterations = sols[0].iters;
-    if (sols.size() > 1)
-        out.alt = {to_pose(sols[1].R, sols[1].t), sols[1].rms, true};
-    // Covariance sigma^2 (J^T J)^-1, by eigen-decomposition (pseudo-inverse
-    // when a direction is unobservable).
-    Eigen::SelfAdjointEigenSolver<Mat6> es(sols[0].JtJ);
-    Mat6 inv = Mat6::Zero();
-    const double emax = es.eigenvalues().maxCoeff();
-    for (int k = 0; k < 6; ++k) {
-        const double e = es.eigenvalues()(k);
-        if (e > 1e-15 * emax)
-            inv += es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose() / e;
-    }
-    inv *= opt.corner_sigma_px * opt.corner_sigma_px;
-    for (int r = 0; r < 6; ++r)
-        for (int k = 0; k < 6; ++k)
-            out.covariance[static_cast<std::size_t>(6 * r + k)] = inv(r, k);
+    if (!pose_detail::solve(object.data(), image.data(), object.size(), w.group_index.data(),
+                            w.group_end.data(), w.group_end.size(), cam, opt, w, out, why))
+        throw InvalidArgument(why.text);
     return out;
+}
+
+bool try_estimate_tag_pose(const std::array<Vec2, 4>& corners, double tag_size,
+                           const CameraModel& cam, const PoseOptions& opt, PoseResult& out,
+                           const char** why) {
+    Work& w = pose_detail::thread_work();
+    if (why)
+        *why = w.failure.text;
+    if (!check_tag(corners, tag_size, w.failure))
+        return false;
+    const auto obj = tag_object_corners(tag_size);
+    return pose_detail::solve(obj.data(), corners.data(), 4, nullptr, nullptr, 0, cam, opt, w, out,
+                              w.failure);
 }
 
 PoseResult estimate_tag_pose(const std::array<Vec2, 4>& corners, double tag_size,
                              const CameraModel& cam, const PoseOptions& opt) {
-    if (!(tag_size > 0) || !std::isfinite(tag_size))
-        throw InvalidArgument("pose: tag size must be a positive number of metres, got " +
-                              std::to_string(tag_size));
-    for (const auto& p : corners) {
-        check_finite(p[0], "corner");
-        check_finite(p[1], "corner");
-    }
-    // The quad must be convex with corners in one turning direction, no three
-    // (nearly) collinear, and not tiny.
-    double area2 = 0, min_side = kInf;
-    int sign = 0;
-    for (int i = 0; i < 4; ++i) {
-        const auto& a = corners[static_cast<std::size_t>(i)];
-        const auto& b = corners[static_cast<std::size_t>((i + 1) % 4)];
-        const auto& d = corners[static_cast<std::size_t>((i + 2) % 4)];
-        const double e1x = b[0] - a[0], e1y = b[1] - a[1], e2x = d[0] - b[0], e2y = d[1] - b[1];
-        const double l1 = std::hypot(e1x, e1y), l2 = std::hypot(e2x, e2y);
-        min_side = std::min(min_side, l1);
-        const double cr = e1x * e2y - e1y * e2x;
-        // sin of the turning angle at b: below sin(2 deg) the corners are collinear.
-        if (!(std::abs(cr) > 0.035 * l1 * l2))
-            throw InvalidArgument("pose: tag corners are collinear or coincide");
-        const int sg = cr > 0 ? 1 : -1;
-        if (sign != 0 && sg != sign)
-            throw InvalidArgument("pose: tag corners do not form a convex quadrilateral");
-        sign = sg;
-        area2 += a[0] * b[1] - a[1] * b[0];
-    }
-    if (min_side < 2.0 || std::abs(area2) / 2 < 16.0)
-        throw InvalidArgument("pose: tag is too small in the image (side " +
-                              std::to_string(min_side) + " px) for a pose");
-    const auto obj = tag_object_corners(tag_size);
-    return estimate_pose(std::vector<Vec3>(obj.begin(), obj.end()),
-                         std::vector<Vec2>(corners.begin(), corners.end()), cam, opt);
+    PoseResult out;
+    const char* why = nullptr;
+    if (!try_estimate_tag_pose(corners, tag_size, cam, opt, out, &why))
+        throw InvalidArgument(why);
+    return out;
 }
 
 double reprojection_rms(const RigidPose& pose, const std::vector<Vec3>& object,
                         const std::vector<Vec2>& image, const CameraModel& cam) {
-    Problem pb{cam, {}, {}, {}};
+    Work& w = pose_detail::thread_work();
+    w.X.clear();
+    w.m.clear();
+    const Problem pb{cam, w.X, w.m, w.xn};
     for (std::size_t i = 0; i < object.size() && i < image.size(); ++i) {
-        pb.X.emplace_back(object[i][0], object[i][1], object[i][2]);
-        pb.m.emplace_back(image[i][0] - kApriltagPixelOffset, image[i][1] - kApriltagPixelOffset);
+        w.X.emplace_back(object[i][0], object[i][1], object[i][2]);
+        w.m.emplace_back(image[i][0] - kApriltagPixelOffset, image[i][1] - kApriltagPixelOffset);
     }
     return rms_of(pb, to_eigen(pose.R), Vector3d(pose.t[0], pose.t[1], pose.t[2]));
 }
