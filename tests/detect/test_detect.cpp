@@ -360,6 +360,72 @@ TEST(Detect, WorkerPoolGivesTheSameDetections) {
     }
 }
 
+// Union-find and the cluster gathering run on the pool in row stripes: the
+// clusters themselves (the debug image numbers them in scan order) must be the
+// one thread's, on scenes whose clusters cross the stripes' boundaries
+// everywhere (tags, clutter, texture, noise), and on sizes with short stripes.
+TEST(Detect, WorkerPoolGivesTheSameClusters) {
+    struct Case {
+        int w, h;
+        bool clutter;
+        double noise;
+    };
+    const Case cases[] = {{640, 480, false, 4},
+                          {640, 480, true, 0},
+                          {640, 480, true, 8},
+                          {320, 40, true, 2},
+                          {1024, 64, false, 0}};
+    unsigned seed = 1;
+    for (const Case& c : cases) {
+        zt_test::SceneOptions o;
+        o.width = c.w;
+        o.height = c.h;
+        o.background = -1;
+        o.noise_sigma = c.noise;
+        o.seed = seed++;
+        cv::Mat img;
+        if (c.clutter) {
+            img = zt_test::render_clutter(o);
+        } else {
+            std::vector<TagPlacement> tags;
+            for (int i = 0; i < 6; i++) {
+                TagPlacement t;
+                t.id = 7 + i;
+                const double side = std::min(c.w, c.h) * 0.4;
+                t.corners = zt_test::place(c.w * (i + 0.5) / 6, c.h / 2.0, side, 0.6 * i, 0.3, i);
+                tags.push_back(t);
+            }
+            img = zt_test::render(tags, o);
+        }
+        zt::DetectorParams p1;
+        p1.debug = true;
+        zt::Detector one({"tag36h11"}, p1);
+        one.detect(view(img));
+        const zt::GrayView ref = one.debug_image("clusters");
+        ASSERT_FALSE(ref.empty());
+        const zt::DetectorStats s1 = one.stats();
+        EXPECT_GT(s1.clusters, 0);
+        for (int threads : {2, 3, 4, 8}) {
+            zt::DetectorParams p = p1;
+            p.threads = threads;
+            zt::Detector many({"tag36h11"}, p);
+            for (int rep = 0; rep < 2; rep++) {
+                many.detect(view(img));
+                const zt::DetectorStats& s = many.stats();
+                EXPECT_EQ(s.clusters, s1.clusters) << c.w << "x" << c.h << " threads " << threads;
+                EXPECT_EQ(s.segments, s1.segments) << c.w << "x" << c.h << " threads " << threads;
+                EXPECT_EQ(s.quads, s1.quads) << c.w << "x" << c.h << " threads " << threads;
+                const zt::GrayView d = many.debug_image("clusters");
+                int differ = 0;
+                for (int y = 0; y < ref.height; y++)
+                    for (int x = 0; x < ref.width; x++)
+                        differ += d.at(x, y) != ref.at(x, y);
+                EXPECT_EQ(differ, 0) << c.w << "x" << c.h << " threads " << threads;
+            }
+        }
+    }
+}
+
 TEST(Detect, PrecomputedPlanesGiveTheSameAsOwnPlanes) {
     zt_test::SceneOptions o;
     TagPlacement t;

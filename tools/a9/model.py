@@ -291,13 +291,21 @@ def split(c, dma):
     return cycles(c, dma) - rd, rd
 
 
-def stage_ms(per_vcpu, dma):
+# Stages the pool runs in phases with serial work on the main thread between
+# them (union-find: the deferred merges after each phase; clusters: the
+# numbering in scan order after the parallel root finding).
+MIXED = {"unionfind", "clusters"}
+
+
+def stage_ms(per_vcpu, dma, stage=None):
     """Modelled ms of a stage. A stage the worker pool ran on both cores (the
     second thread did at least 5 % of its instructions) takes half the
     stage's work: the pool's tasks are small and the A9's two cores equally
     fast, while which thread took how many tasks under emulation is the host's
-    scheduling (the measured split is reported apart). A serial stage takes
-    the main thread's work."""
+    scheduling (the measured split is reported apart). A stage with serial
+    parts inside (MIXED) takes at least the main thread's own work, which
+    holds the serial parts whole: half the total would halve them too. A
+    serial stage takes the main thread's work."""
     if not per_vcpu:
         return 0.0, 0.0
     sp = {v: split(c, dma) for v, c in per_vcpu.items()}
@@ -305,7 +313,12 @@ def stage_ms(per_vcpu, dma):
     off = sum(c["insns"] for v, c in per_vcpu.items() if v != 0)
     if len(sp) > 1 and off >= 0.05 * tot:
         n = len(sp)
-        return ms(sum(a for a, _ in sp.values()) / n), ms(sum(b for _, b in sp.values()) / n)
+        w, r = sum(a for a, _ in sp.values()) / n, sum(b for _, b in sp.values()) / n
+        if stage in MIXED:
+            w0, r0 = sp.get(0, (0.0, 0.0))
+            if w0 + r0 > w + r:
+                w, r = w0, r0
+        return ms(w), ms(r)
     w, r = sp.get(0, (0.0, 0.0))
     return ms(w), ms(r)
 
@@ -314,7 +327,7 @@ def frame_table(fr, dma, invalidate_lines=0):
     rows = {}
     read = 0.0
     for s in ROWS:
-        rows[s], r = stage_ms(fr["stages"].get(s, {}), dma)
+        rows[s], r = stage_ms(fr["stages"].get(s, {}), dma, s)
         read += r
     if dma == "cached":
         read += ms(invalidate_lines * INVALIDATE_CYCLES_PER_LINE)

@@ -1,8 +1,9 @@
 // zynqtag-bench detect: the same 640x480 frames (rendered tags over clutter)
 // through zynqtag's CPU pipeline (CPU planes + detection), zynqtag's detection
 // alone on precomputed planes (the CPU's share when the FPGA makes the
-// planes), and libapriltag (apriltag 3) at quad_decimate 1 and 2, all single
-// threaded, side by side in one run; then each one's per-stage times.
+// planes), and libapriltag (apriltag 3) at quad_decimate 1 and 2, all on the
+// same number of threads (--threads, default 1), side by side in one run;
+// then each one's per-stage times.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -12,6 +13,7 @@
 #include <zynqtag/detector.hpp>
 
 #include "bench.hpp"
+#include "cli.hpp"
 #include "render.hpp"
 
 extern "C" {
@@ -21,6 +23,14 @@ extern "C" {
 }
 
 namespace {
+
+int g_threads = 1;
+
+void options(CLI::App& app) {
+    app.add_option("--threads", g_threads, "threads of zynqtag's and apriltag's detectors")
+        ->type_name("N")
+        ->check(zt::tools::range(1, 64, true));
+}
 
 std::vector<zt::Image<uint8_t>> make_frames(int n) {
     std::vector<zt::Image<uint8_t>> frames;
@@ -67,7 +77,7 @@ struct Apriltag {
         td = apriltag_detector_create();
         apriltag_detector_add_family_bits(td, fam, 2);
         td->quad_decimate = decimate;
-        td->nthreads = 1;
+        td->nthreads = g_threads;
     }
     ~Apriltag() {
         apriltag_detector_destroy(td);
@@ -104,7 +114,9 @@ int run(const zt::bench::Args& args) {
         planes[i].resize(frames[i].width(), frames[i].height());
         zt::CpuPlanes().compute(frames[i].view(), k, planes[i].out());
     }
-    zt::Detector full({"tag36h11"}), alone({"tag36h11"});
+    zt::DetectorParams dp;
+    dp.threads = g_threads;
+    zt::Detector full({"tag36h11"}, dp), alone({"tag36h11"}, dp);
     Apriltag at1(1), at2(2);
     size_t n1 = 0, n2 = 0, n3 = 0, n4 = 0;
     int found[4] = {0, 0, 0, 0};
@@ -154,7 +166,7 @@ int run(const zt::bench::Args& args) {
     zt::bench::Report r("detect");
     r.info("frames", std::to_string(frames.size()) +
                          " x 640x480 GREY, 5 tag36h11 tags each (zt_render) over clutter");
-    r.info("threads", "1 (zynqtag threads=1, apriltag nthreads=1)");
+    r.info("threads", std::to_string(g_threads) + " (zynqtag threads, apriltag nthreads)");
     r.info("rounds", rounds);
     r.info("tags found over the frames (of " + std::to_string(5 * frames.size()) + ")",
            "zynqtag " + std::to_string(zfound) + ", apriltag d1 " + std::to_string(a1found) +
@@ -184,6 +196,6 @@ int run(const zt::bench::Args& args) {
 
 }  // namespace
 
-ZT_BENCH_MODE("detect",
-              "AprilTag detection: zynqtag (CPU planes + detection, detection alone) vs apriltag 3",
-              run);
+ZT_BENCH_MODE_OPTIONS(
+    "detect", "AprilTag detection: zynqtag (CPU planes + detection, detection alone) vs apriltag 3",
+    run, options);

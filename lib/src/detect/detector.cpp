@@ -89,7 +89,8 @@ struct Detector::Impl {
           need_pol{needs(fams, false), needs(fams, true)},
           pool(std::max(1, params.threads)),
           edges(p, band_count(pool.threads())),
-          clusters(p),
+          // union-find: two row stripes per thread, for the pool's balance
+          clusters(p, band_count(pool.threads()), 2 * pool.threads()),
           segments(p),
           chains(p, need_pol),
           quads(p, need_pol),
@@ -214,11 +215,11 @@ struct Detector::Impl {
         const detail::EdgeList el = edges.run(f, clusters.forest(), pool, &stats.stage_ms[kEdges]);
 
         Clock::time_point t0 = Clock::now();
-        clusters.merge(f, el);
+        clusters.merge(f, el, pool);
         stats.stage_ms[kUnionFind] = ms_since(t0);
 
         t0 = Clock::now();
-        const detail::ClusterSet cs = clusters.gather(f, el);
+        const detail::ClusterSet cs = clusters.gather(f, el, pool);
         stats.stage_ms[kClusters] = ms_since(t0);
 
         t0 = Clock::now();

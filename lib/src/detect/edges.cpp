@@ -28,7 +28,8 @@ EdgeStage::EdgeStage(const DetectorParams& p, int bands)
       scale_(p.edge_weight_scale),
       bands_(bands),
       hist_(static_cast<size_t>(bands) * (p.edge_weight_scale + 1)),
-      strong_(static_cast<size_t>(bands)) {
+      strong_(static_cast<size_t>(bands)),
+      band_y_(static_cast<size_t>(bands) + 1) {
     // n = d * scale < 2^kBits (d <= max_edge_cost <= 32768, scale <= 254).
     // With l = ceil(log2 m) and shift = kBits + l, M = ceil(2^shift / m)
     // gives floor(n / m) = (n * M) >> shift for every n < 2^kBits: M * m -
@@ -152,6 +153,8 @@ EdgeList EdgeStage::run(const FrameInput& f, UfForest forest, WorkerPool& pool,
             x->self->edges_band(*x->f, x->forest, task);
     };
     Clock::time_point t0 = Clock::now();
+    for (int b = 0; b <= bands_; b++)
+        band_y_[b] = band_y0(f.H, b);
     pool.run(bands_, fn, &ctx);
     stage_ms[0] = ms_since(t0);
     t0 = Clock::now();
@@ -177,6 +180,11 @@ EdgeList EdgeStage::run(const FrameInput& f, UfForest forest, WorkerPool& pool,
     out.forest = forest;
     for (int b = 0; b < bands_; b++)
         out.strong += strong_[b];
+    out.bands = bands_;
+    out.buckets = S + 1;
+    out.band_y = band_y_.data();
+    out.band_strong = strong_.data();
+    out.band_end = hist_.data();  // the scatter left each band's bucket ends
     return out;
 }
 

@@ -121,7 +121,8 @@ void parallel_for(WorkerPool& pool, int n, F& fn) {
 // every find walks, 4 bytes a pixel, so a cache line holds 16 neighbours) and
 // the cluster statistics of the original's mergeEdges, read at roots only.
 struct UfStats {
-    uint32_t size;
+    uint32_t size;        // pixels; the parallel merge keeps two flags in the
+                          // top bits (clusters.cpp: kShared, kTainted)
     int32_t tmin, tmax;   // theta span, binary angle, unwrapped; once the
                           // clusters are numbered, a root's tmin is its number
                           // and tmax kLabelled
@@ -143,6 +144,23 @@ struct EdgeList {
     const uint32_t* code = nullptr;  // per pixel: 4 packed costs (0xFF none), kNone if weak
     UfForest forest;
     uint32_t strong = 0;  // pixels with a node
+    // The edge pass's row bands: band b is rows [band_y[b], band_y[b + 1]),
+    // with band_strong[b] strong pixels; its edges of weight c are
+    // edge[bucket_start(b, c) .. bucket_end(b, c)) (a bucket's edges are in
+    // scan order, so band by band).
+    int bands = 1;
+    int buckets = 0;  // edge_weight_scale + 1
+    const int* band_y = nullptr;
+    const uint32_t* band_strong = nullptr;
+    const uint32_t* band_end = nullptr;  // [b * buckets + c]
+    uint32_t bucket_end(int b, int c) const {
+        return band_end[static_cast<size_t>(b) * buckets + c];
+    }
+    uint32_t bucket_start(int b, int c) const {
+        if (b > 0)
+            return bucket_end(b - 1, c);
+        return c > 0 ? bucket_end(bands - 1, c - 1) : 0;
+    }
 };
 
 class EdgeStage {
@@ -167,6 +185,7 @@ class EdgeStage {
     int bands_;
     std::vector<uint32_t> hist_;    // per band: counting-sort histogram, then offsets
     std::vector<uint32_t> strong_;  // per band: pixels with a node
+    std::vector<int> band_y_;       // bands_ + 1 row starts
     Buffer<uint32_t> code_, edges_;
 };
 
@@ -182,21 +201,37 @@ struct ClusterSet {
 
 class ClusterStage {
   public:
-    explicit ClusterStage(const DetectorParams& p);
+    // bands: the edge stage's; stripes: the parallel merge's (a divisor of bands)
+    ClusterStage(const DetectorParams& p, int bands, int stripes);
     void resize(size_t pixels);
     UfForest forest() { return {parent_.data(), stats_.data()}; }  // seeded by the edge stage
-    // The original's mergeEdges over the edges in weight order.
-    void merge(const FrameInput& f, const EdgeList& e);
+    // The original's mergeEdges over the edges in weight order; the same
+    // merges for any number of threads.
+    void merge(const FrameInput& f, const EdgeList& e, WorkerPool& pool);
     // Clusters of at least min_cluster_pixels.
-    ClusterSet gather(const FrameInput& f, const EdgeList& e);
+    ClusterSet gather(const FrameInput& f, const EdgeList& e, WorkerPool& pool);
     size_t bytes() const {
         return parent_.bytes() + stats_.bytes() + count_.bytes() + start_.bytes() +
-               tmp_xy_.bytes() + tmp_lab_.bytes() + points_.bytes();
+               tmp_xy_.bytes() + tmp_lab_.bytes() + points_.bytes() + deferred_buf_.bytes();
     }
 
   private:
+    bool join(uint32_t* parent, UfStats* nd, uint32_t ra, uint32_t rb, uint32_t sa, uint32_t sb,
+              uint32_t flags) const;
+    bool merge_parallel(const FrameInput& f, const EdgeList& el, WorkerPool& pool);
+    void merge_stripe(const EdgeList& el, int W, int per, int s, int c, const int64_t off[4]);
+    void merge_serial(const EdgeList& el, const uint32_t* e, uint32_t n, uint32_t p_end,
+                      const int64_t off[4]);
+    void gather_band(const FrameInput& f, const EdgeList& el, int b);
+    uint32_t label(UfStats* nd, uint32_t r, uint32_t& ncl);
+    void starts(uint32_t ncl);
+
     long long theta_thresh_, mag_thresh_;
     int min_pixels_, min_mag_;
+    int stripes_;
+    std::vector<uint32_t> deferred_;   // per stripe and bucket: edges deferred
+    std::vector<uint32_t> band_kept_;  // per band: pixels gathered
+    Buffer<uint32_t> deferred_buf_;    // a stripe's deferred edges at its edges' offset
     Buffer<uint32_t> parent_;
     Buffer<UfStats> stats_;
     Buffer<uint32_t> count_, start_, tmp_xy_, tmp_lab_, points_;
