@@ -3,8 +3,9 @@
 # by scripts/setup.sh as /usr/src/linux-source-*.tar.xz) for armhf with
 # KASAN, lockdep (PROVE_LOCKING), DEBUG_ATOMIC_SLEEP, DMA_API_DEBUG, debug
 # objects and the media test drivers, from allnoconfig plus
-# tests/vm/debug.config (only what QEMU's virt machine and the bench need,
-# so it builds in minutes, not hours). Cached under build/vm/debug/:
+# tests/vm/debug.config (only what QEMU's virt machine and the bench need:
+# about 930 objects, an hour or more on a shared 2-core machine with KASAN's
+# instrumentation, tests/vm/README.md). Cached under build/vm/debug/:
 #   src/     the unpacked source (once per linux-source version)
 #   obj/     the build tree (O=); also what zynqtag.ko builds against
 #   root/    boot/vmlinuz-<kver>, lib/modules/<kver>/, usr/src/<headers> -> obj

@@ -24,6 +24,8 @@ QEMU_TIMEOUT_DEBUG=${ZT_VM_TIMEOUT_DEBUG:-4800}
 QEMU_SMP=${ZT_VM_SMP:-2}
 planes_tool=$top/build/bin/zynqtag-planes
 W=320 H=240
+# what counts as a kernel report (shared with the guest's dmesg check)
+. "$here/guest/reports.sh"
 
 die() { echo "vm-test: $*" >&2; exit 1; }
 [ $# -gt 0 ] || die "usage: run.sh 6.1|6.12..."
@@ -163,6 +165,7 @@ build_initramfs() { # series -> $d/initrd.gz
 	cp "$frame" "$ir/zt/data/frame.raw"
 	cp "$here/guest/init" "$ir/init"
 	cp "$here/guest/guest.sh" "$ir/zt/guest.sh"
+	cp "$here/guest/reports.sh" "$ir/zt/reports.sh"
 	cp "$here"/guest.d/*.sh "$ir/zt/guest.d/" 2>/dev/null || true
 	# what the hooks' host sides prepared (guest.d/NAME.host prepare): /zt/data/NAME
 	for h in "$here"/guest.d/*.host; do
@@ -235,7 +238,7 @@ for k in "$@"; do
 	[ "$k" != debug ] || tmo=$QEMU_TIMEOUT_DEBUG
 	timeout -k 10 "$tmo" qemu-system-arm -M virt -cpu cortex-a15 -m 512 -smp "$QEMU_SMP" \
 		-nodefaults -kernel "$d/root/boot/vmlinuz-$ZT_KVER" -initrd "$d/initrd.gz" -dtb "$d/vm.dtb" \
-		-append "console=ttyAMA0 cma=128M panic=-1 loglevel=6 zt.kernel=$k" \
+		-append "console=ttyAMA0 cma=128M panic=-1 loglevel=6 log_buf_len=1M zt.kernel=$k" \
 		-drive file="$d/out.img",if=none,format=raw,id=out -device virtio-blk-device,drive=out \
 		-display none -monitor none -serial file:"$d/console.log" -no-reboot 2>"$d/qemu.log"
 	qrc=$?
@@ -252,6 +255,17 @@ for k in "$@"; do
 	[ $qrc -eq 0 ] || echo "RESULT qemu FAIL exit $qrc (timeout ${tmo}s?)" >>"$res"
 	grep -aq 'ZT-GUEST: all checks run' "$d/console.log" ||
 		echo "RESULT guest-complete FAIL the guest did not finish its checks" >>"$res"
+	# The serial console from boot to power-off: every report the kernel
+	# printed (KASAN, lockdep, DMA-API, WARN, BUG, oops), also those the
+	# guest's own dmesg check cannot see (a guest that hung or died before
+	# it, a report after it, a ring buffer that wrapped).
+	zt_reports "$d/console.log" >"$d/results/console-reports.txt"
+	crep=$(zt_reports_detail "$d/console.log")
+	if [ -z "$crep" ]; then
+		echo "RESULT kernel-log PASS no kernel report on the serial console ($(wc -l <"$d/console.log") lines)" >>"$res"
+	else
+		echo "RESULT kernel-log FAIL $crep (all: build/vm/$k/results/console-reports.txt)" >>"$res"
+	fi
 
 	# the pipeline's planes against the CPU backend, byte for byte
 	while read -r _ name fmt sigma size; do

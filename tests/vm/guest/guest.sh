@@ -346,7 +346,11 @@ for h in /zt/guest.d/*.sh; do
 done
 unset LD_LIBRARY_PATH
 
-# --- the kernel log: no oops, WARN or BUG ---
+# --- the kernel log: no oops, WARN, BUG, KASAN, lockdep or DMA-API report ---
+# The patterns are guest/reports.sh's, shared with run.sh (which scans the
+# serial console of the whole boot too). Every report line goes to
+# /out/kernel-reports.txt, the first ones into the result's detail.
+. /zt/reports.sh
 dmesg >$OUT/dmesg-final.txt
 # What this kernel can report at all: KASAN, lockdep and DMA-API debugging
 # are only in the debug kernel (make vm-test KERNELS=debug); Debian's
@@ -355,15 +359,16 @@ can="oops/WARN/BUG"
 grep -q 'KernelAddressSanitizer initialized' $OUT/dmesg-final.txt && can="$can, KASAN"
 [ -e /proc/lockdep ] && can="$can, lockdep"
 [ -d /sys/kernel/debug/dma-api ] && can="$can, DMA-API debug"
-bad=$(grep -E 'WARNING:|BUG:|Oops|Unable to handle|Internal error|kernel BUG|list_del corruption|refcount_t:|use-after-free|blocked for more than|cut here|Kernel panic|possible recursive locking|possible circular locking|inconsistent lock state|suspicious RCU|DMA-API:|sleeping function called' $OUT/dmesg-final.txt | head -n 5)
+zt_reports $OUT/dmesg-final.txt >$OUT/kernel-reports.txt
+bad=$(zt_reports_detail $OUT/dmesg-final.txt)
 dmaerr=$(cat /sys/kernel/debug/dma-api/error_count 2>/dev/null)
 if [ -n "$dmaerr" ] && [ "$dmaerr" != 0 ]; then
-	bad="$bad DMA-API error_count $dmaerr"
+	bad="$bad; DMA-API error_count $dmaerr"
 fi
 case "$can" in *KASAN*) ;; *) can="$can (no KASAN, lockdep or DMA-API debug in this kernel)" ;; esac
 if [ -z "$bad" ]; then
 	result dmesg PASS "nothing reported; this kernel reports: $can"
 else
-	result dmesg FAIL "$(echo "$bad" | tr '\n' ' ')"
+	result dmesg FAIL "$bad"
 fi
 echo "ZT-GUEST: all checks run"
