@@ -299,7 +299,7 @@ for k in "$@"; do
 
 	# GStreamer's v4l2convert (GREY in, GREY out: the blurred frame) against
 	# the CPU backend, frame by frame, on the frames videotestsrc made
-	if read -r _ gw gh gsig gn <"$d/results/gst" 2>/dev/null; then
+	if [ -s "$d/results/gst" ] && read -r _ gw gh gsig gn <"$d/results/gst"; then
 		gs=$(printf '%d.%02d' $((gsig / 100)) $((gsig % 100)))
 		fsz=$((gw * gh)) gok=0
 		mkdir -p "$d/results/ref-gst"

@@ -15,6 +15,11 @@ DRV=/sys/bus/platform/drivers/zynqtag
 P_MAIN=b000000.zynqtag
 P_NR=b010000.zynqtag
 P_CORE=b020000.zynqtag
+# the debug kernel (KASAN, lockdep, DMA-API debugging) runs everything
+# several times slower: the longest waits (compliance, hooks) get 5 times
+# theirs there
+SLOW=1
+[ "$K" = debug ] && SLOW=5
 : >$OUT/results
 
 result() { # name PASS|FAIL detail...
@@ -95,7 +100,7 @@ CMA0=$(cma_free)
 compliance() { # name args...
 	n=$1
 	shift
-	timeout 600 v4l2-compliance "$@" >$OUT/$n.log 2>&1
+	timeout $((600 * SLOW)) v4l2-compliance "$@" >$OUT/$n.log 2>&1
 	rc=$?
 	tot=$(grep '^Total for' $OUT/$n.log | tail -n 1)
 	echo "$tot" >$OUT/$n.total
@@ -333,7 +338,7 @@ for h in /zt/guest.d/*.sh; do
 	[ -e "$h" ] || continue
 	n=$(basename "$h" .sh)
 	s0=$(date +%s)
-	timeout 180 sh "$h" >$OUT/hook-$n.log 2>&1
+	timeout $((180 * SLOW)) sh "$h" >$OUT/hook-$n.log 2>&1
 	rc=$?
 	d=$(($(date +%s) - s0))
 	if [ $rc -eq 0 ]; then
@@ -356,16 +361,19 @@ dmesg >$OUT/dmesg-final.txt
 # are only in the debug kernel (make vm-test KERNELS=debug); Debian's
 # kernels report only oopses, WARNs, BUGs, list corruption and hung tasks.
 can="oops/WARN/BUG"
-grep -q 'KernelAddressSanitizer initialized' $OUT/dmesg-final.txt && can="$can, KASAN"
-[ -e /proc/lockdep ] && can="$can, lockdep"
-[ -d /sys/kernel/debug/dma-api ] && can="$can, DMA-API debug"
+# KASAN's line: "KernelAddressSanitizer initialized" (mm/kasan), "Kernel
+# address sanitizer initialized" (ARM's own, arch/arm/mm/kasan_init.c)
+dbg=
+grep -qiE 'Kernel ?Address ?Sanitizer initialized' $OUT/dmesg-final.txt && dbg="$dbg, KASAN"
+[ -e /proc/lockdep ] && dbg="$dbg, lockdep"
+[ -d /sys/kernel/debug/dma-api ] && dbg="$dbg, DMA-API debug"
+can="$can${dbg:-" (no KASAN, lockdep or DMA-API debug in this kernel)"}"
 zt_reports $OUT/dmesg-final.txt >$OUT/kernel-reports.txt
 bad=$(zt_reports_detail $OUT/dmesg-final.txt)
 dmaerr=$(cat /sys/kernel/debug/dma-api/error_count 2>/dev/null)
 if [ -n "$dmaerr" ] && [ "$dmaerr" != 0 ]; then
 	bad="$bad; DMA-API error_count $dmaerr"
 fi
-case "$can" in *KASAN*) ;; *) can="$can (no KASAN, lockdep or DMA-API debug in this kernel)" ;; esac
 if [ -z "$bad" ]; then
 	result dmesg PASS "nothing reported; this kernel reports: $can"
 else
