@@ -13,6 +13,7 @@
 //
 // Environment (set by the bench): ZT_VIDEO, ZT_VIVID, ZT_PDEV.
 // Every check prints "check <name>: PASS|FAIL <detail>"; exit 0 when all pass.
+#include <dirent.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <unistd.h>
@@ -43,12 +44,21 @@ namespace {
 
 int g_failures = 0;
 int g_checks = 0;
+int g_skips = 0;
 
 void check(bool ok, const std::string& name, const std::string& detail = {}) {
     ++g_checks;
     g_failures += !ok;
     std::printf("check %s: %s%s%s\n", name.c_str(), ok ? "PASS" : "FAIL", detail.empty() ? "" : " ",
                 detail.c_str());
+    std::fflush(stdout);
+}
+
+// A check that cannot run here: reported as SKIP with the reason, never as a
+// pass (accel.sh forwards these lines to the bench's results).
+void skip(const std::string& name, const std::string& reason) {
+    ++g_skips;
+    std::printf("check %s: SKIP %s\n", name.c_str(), reason.c_str());
     std::fflush(stdout);
 }
 
@@ -426,7 +436,7 @@ void check_vgem() {
 void check_dma_heaps() {
     const auto heaps = zt::DmaHeapAllocator::available();
     if (heaps.empty()) {
-        std::printf("info: no /dev/dma_heap heaps in this kernel: dma-heap allocator not run\n");
+        skip("dma_heap_input", "no /dev/dma_heap heaps in this kernel (" + env("ZT_KERNEL") + ")");
         return;
     }
     for (const auto& h : heaps) {
@@ -439,25 +449,45 @@ void check_dma_heaps() {
     }
 }
 
-void check_vivid(uint32_t fourcc, const char* fname) {
-    const std::string name = std::string("vivid_") + fname + "_into_accelerator";
+// What must happen to each camera format on its way into the accelerator,
+// written down here rather than taken from the library (CaptureSource's own
+// zero_copy() is checked against it):
+//  - GREY and NV12 carry the luma as one plane of 8-bit pixels at the start of
+//    the camera's buffer: the accelerator imports that buffer as its input
+//    (zero-copy, counted), copies nothing and converts nothing;
+//  - YUYV interleaves chroma with the luma: the library extracts the luma into
+//    its own buffer (one counted conversion per frame) and the accelerator
+//    copies that frame in (one counted copy per frame), importing nothing.
+struct CameraFormat {
+    uint32_t fourcc;
+    const char* name;
+    bool zero_copy;
+};
+constexpr CameraFormat kCameraFormats[] = {
+    {V4L2_PIX_FMT_GREY, "GREY", true},
+    {V4L2_PIX_FMT_NV12, "NV12", true},
+    {V4L2_PIX_FMT_YUYV, "YUYV", false},
+};
+
+void check_vivid(const CameraFormat& fmt) {
+    const std::string name = std::string("vivid_") + fmt.name + "_into_accelerator";
     try {
         zt::CaptureConfig cc;
         cc.device = env("ZT_VIVID");
-        cc.fourcc = fourcc;
+        cc.fourcc = fmt.fourcc;
         cc.width = 320;   // small frames keep the hook short (the model runs in QEMU)
         cc.height = 180;  // one of vivid's webcam frame sizes
         cc.buffers = 4;
         cc.timeout_ms = 5000;
         zt::CaptureSource cam(cc);
         zt::AccelConfig c = config(zt::BackendKind::V4l2, cam.width(), cam.height());
-        c.in_stride = cam.zero_copy() ? cam.luma_stride() : 0;
+        // zero-copy needs the accelerator opened for the camera's line pitch
+        c.in_stride = fmt.zero_copy ? cam.luma_stride() : 0;
         c.in_flight = 2;
         auto acc = zt::Accelerator::open(c);
         cam.start();
         const int total = 12;
         int bad = 0;
-        std::vector<zt::CaptureFrame> held;
         for (int i = 0; i < total; ++i) {
             auto f = cam.dequeue(5000);
             if (!f)
@@ -474,25 +504,25 @@ void check_vivid(uint32_t fourcc, const char* fname) {
         }
         cam.stop();
         const auto st = acc->stats();
-        const std::string detail = cam.description() + ": " + std::to_string(total) +
-                                   " frames, wrong " + std::to_string(bad) + ", zero-copy " +
-                                   std::to_string(st.zero_copy_inputs) + ", fallbacks " +
-                                   std::to_string(st.import_fallbacks) + ", copied " +
-                                   std::to_string(st.copied_inputs) + ", import cache misses " +
-                                   std::to_string(st.import_cache_misses) + ", luma conversions " +
-                                   std::to_string(cam.conversions()) +
-                                   (st.last_fallback.empty() ? "" : ", " + st.last_fallback);
-        if (cam.zero_copy())
+        const uint64_t n = static_cast<uint64_t>(total);
+        const std::string detail =
+            cam.description() + ": expected " + (fmt.zero_copy ? "zero-copy" : "copied") +
+            ", library says " + (cam.zero_copy() ? "zero-copy" : "copied") + "; " +
+            std::to_string(total) + " frames, wrong " + std::to_string(bad) + ", zero-copy " +
+            std::to_string(st.zero_copy_inputs) + ", fallbacks " +
+            std::to_string(st.import_fallbacks) + ", copied " + std::to_string(st.copied_inputs) +
+            ", import cache misses " + std::to_string(st.import_cache_misses) +
+            ", luma conversions " + std::to_string(cam.conversions()) +
+            (st.last_fallback.empty() ? "" : ", " + st.last_fallback);
+        bool ok = bad == 0 && cam.zero_copy() == fmt.zero_copy && st.import_fallbacks == 0;
+        if (fmt.zero_copy)
             // Each of the camera's buffers is bound to an OUTPUT index once.
-            check(bad == 0 && st.import_fallbacks == 0 &&
-                      st.zero_copy_inputs == static_cast<uint64_t>(total) &&
-                      st.copied_inputs == 0 &&
-                      st.import_cache_misses <= static_cast<uint64_t>(cam.buffers()),
-                  name, detail);
+            ok = ok && st.zero_copy_inputs == n && st.copied_inputs == 0 &&
+                 cam.conversions() == 0 &&
+                 st.import_cache_misses <= static_cast<uint64_t>(cam.buffers());
         else
-            check(bad == 0 && st.copied_inputs == static_cast<uint64_t>(total) &&
-                      cam.conversions() == static_cast<uint64_t>(total),
-                  name, detail);
+            ok = ok && st.copied_inputs == n && st.zero_copy_inputs == 0 && cam.conversions() == n;
+        check(ok, name, detail);
     } catch (const std::exception& e) {
         check(false, name, e.what());
     }
@@ -677,6 +707,18 @@ bool write_sysfs(const std::string& path, const std::string& value) {
     return ok;
 }
 
+// The number of open file descriptors of this process (-1: no /proc).
+int open_fds() {
+    DIR* d = ::opendir("/proc/self/fd");
+    if (!d)
+        return -1;
+    int n = 0;
+    while (const dirent* e = ::readdir(d))
+        n += e->d_name[0] != '.';
+    ::closedir(d);
+    return n - 1;  // the directory's own fd
+}
+
 // Unbind the platform device (the core disappears) under a running pipeline:
 // the library reports errors, the program does not crash; rebind works again.
 void check_unbind() {
@@ -688,6 +730,7 @@ void check_unbind() {
     }
     std::string first_error;
     int frames = 0, errors = 0;
+    const int fds_before = open_fds();
     try {
         zt::AccelConfig c = config(zt::BackendKind::V4l2, 640, 480);
         c.timeout_ms = 2000;
@@ -718,7 +761,12 @@ void check_unbind() {
     } catch (const std::exception& e) {
         check(false, "unbind_under_pipeline_reports_errors", e.what());
     }
-    check(true, "accelerator_destroyed_after_unbind_without_crash");
+    // Destroyed on a device that is gone, the accelerator still gives back
+    // every file it held (the node, its dmabuf exports, the poll eventfd).
+    const int fds_after = open_fds();
+    check(fds_before >= 0 && fds_after == fds_before,
+          "accelerator_destroyed_after_unbind_releases_its_files",
+          "open fds before " + std::to_string(fds_before) + ", after " + std::to_string(fds_after));
     if (!write_sysfs(drv + "bind", pdev)) {
         check(false, "rebind", "cannot write " + drv + "bind");
         return;
@@ -851,16 +899,15 @@ int mode_all() {
     check_bad_args();
     check_exported_fds();
     check_c_api();
-    check_vivid(V4L2_PIX_FMT_GREY, "GREY");
-    check_vivid(V4L2_PIX_FMT_NV12, "NV12");
-    check_vivid(V4L2_PIX_FMT_YUYV, "YUYV");
+    for (const CameraFormat& f : kCameraFormats)
+        check_vivid(f);
     check_no_alloc();
     check_vgem();
     check_dma_heaps();
     check_faults();
     check_overlap();
     check_unbind();
-    std::printf("zt-vm-accel: %d checks, %d failed\n", g_checks, g_failures);
+    std::printf("zt-vm-accel: %d checks, %d failed, %d skipped\n", g_checks, g_failures, g_skips);
     return g_failures ? 1 : 0;
 }
 

@@ -5,9 +5,11 @@
 # bench: ZT_KERNEL ZT_VIDEO ZT_VIVID ZT_BIN ZT_MODULE ZT_PDEV.
 #
 #  1. zt-vm-accel all: sync and pipelined bit-exact vs the CPU backend, vivid
-#     GREY/NV12 zero-copy (no fallback counted) and YUYV (luma copied), a vgem
-#     dumb buffer refused by the device (clear error, counted fallback), dma
-#     heaps if any, unbind under a running pipeline (errors, no crash), rebind.
+#     GREY/NV12 zero-copy (no fallback counted) and YUYV (luma converted and
+#     copied, both counted), a vgem dumb buffer refused by the device (clear
+#     error, counted fallback), dma heaps (a SKIP result when the kernel has
+#     none), unbind under a running pipeline (errors, no crash, no file left
+#     open), rebind.
 #  2. zt-vm-accel bench: fps and latency per backend (numbers for the report).
 #  3. the module removed under a running pipeline: a streaming process gets an
 #     error, not a crash; rmmod succeeds once it has closed; insmod brings the
@@ -24,7 +26,12 @@ fail() { echo "check $1: FAIL ${2:-}"; rc=1; }
 [ -x "$bin" ] || { echo "accel: $bin not found (make armhf builds it)"; exit 1; }
 
 grep -q " /sys/kernel/debug " /proc/mounts || mount -t debugfs none /sys/kernel/debug
-"$bin" all || rc=1
+"$bin" all >/tmp/zt-accel-all.log 2>&1 || rc=1
+cat /tmp/zt-accel-all.log
+# A check that could not run here is a SKIP in the bench's results (shown in
+# its listing, counted neither as passed nor as failed), not a silent pass.
+sed -n 's/^check \([^:]*\): SKIP \(.*\)/RESULT accel-\1 SKIP \2/p' /tmp/zt-accel-all.log |
+	tee -a /out/results
 "$bin" bench || true
 
 # --- module removed under a running pipeline ------------------------------
