@@ -7,9 +7,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <zynqtag/cpu_planes.hpp>
@@ -39,24 +41,25 @@ struct AtDet {
 
 // libapriltag's detector, one per family and decimation, kept for the run
 // (its 2-bit decode tables for the large families take seconds to build; for
-// those with over 10000 codes it corrects 1 bit, as its documentation advises).
+// those with over 10000 codes it corrects 1 bit, as its documentation advises)
+// and destroyed at exit.
 apriltag_detector_t* apriltag_for(const std::string& fam_name, float decimate) {
     struct Entry {
         std::string fam;
         float decimate;
-        apriltag_detector_t* td;
+        std::unique_ptr<apriltag_detector_t, void (*)(apriltag_detector_t*)> td;
     };
     static std::vector<Entry> cache;
     for (const Entry& e : cache)
         if (e.fam == fam_name && e.decimate == decimate)
-            return e.td;
+            return e.td.get();
     apriltag_family_t* fam = zt_test::family(fam_name);
-    apriltag_detector_t* td = apriltag_detector_create();
-    apriltag_detector_add_family_bits(td, fam, fam->ncodes > 10000 ? 1 : 2);
-    td->quad_decimate = decimate;
-    td->nthreads = 1;
-    cache.push_back({fam_name, decimate, td});
-    return td;
+    Entry e{fam_name, decimate, {apriltag_detector_create(), apriltag_detector_destroy}};
+    apriltag_detector_add_family_bits(e.td.get(), fam, fam->ncodes > 10000 ? 1 : 2);
+    e.td->quad_decimate = decimate;
+    e.td->nthreads = 1;
+    cache.push_back(std::move(e));
+    return cache.back().td.get();
 }
 
 std::vector<AtDet> apriltag_detect(const std::string& fam_name, const cv::Mat& img,
@@ -217,10 +220,12 @@ TEST_P(Families, CleanRendersAllFoundWithSubPixelCorners) {
     EXPECT_LT(r.max_err, 0.1);
 }
 
+// Named after the family (tests/detect/CMakeLists.txt picks some by name).
 INSTANTIATE_TEST_SUITE_P(All, Families,
                          ::testing::Values("tag36h11", "tag36h10", "tag25h9", "tag16h5",
                                            "tagCircle21h7", "tagCircle49h12", "tagStandard41h12",
-                                           "tagStandard52h13", "tagCustom48h12"));
+                                           "tagStandard52h13", "tagCustom48h12"),
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
 TEST(Detect, SmallTagsDownTo15Pixels) {
     zt_test::SceneOptions o;
