@@ -15,7 +15,10 @@
 
 #include <zynqtag/cpu_planes.hpp>
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// Not under TSan: the clones are picked by ifunc resolvers, which the dynamic
+// loader runs before TSan's runtime is up, and instrumented they crash the
+// program at load (the TSan build takes the default, SSE2 code).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 #define ZT_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #else
 #define ZT_SIMD_CLONES
