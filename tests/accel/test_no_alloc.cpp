@@ -16,6 +16,9 @@ int main() {
     zt::AccelConfig c;
     c.backend = zt::BackendKind::Cpu;
     c.in_flight = 2;
+    // Counts allocations, not time: a frame may take seconds on a loaded
+    // machine under a sanitizer (the default 2 s wait is not the point here).
+    c.timeout_ms = 60000;
     auto acc = zt::Accelerator::open(c);
     zt::Image<uint8_t> frame(640, 480);
     for (int y = 0; y < 480; ++y)
