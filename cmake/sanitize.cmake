@@ -1,7 +1,7 @@
 # Sanitizer and fuzzing builds (mk/sanitize.mk drives them; docs/testing.md).
 #
-#   -DZT_SANITIZE=address,undefined   every target with ASan + UBSan (build-asan)
-#   -DZT_SANITIZE=thread              every target with TSan (build-tsan)
+#   -DZT_SANITIZE=address,undefined   every target with ASan + UBSan (build/asan)
+#   -DZT_SANITIZE=thread              every target with TSan (build/tsan)
 #   -DZT_FUZZ=ON                      clang only: the library instrumented for
 #                                     libFuzzer (+ ASan, UBSan) and the fuzz
 #                                     targets of tests/fuzz, nothing else
@@ -23,6 +23,12 @@ if(ZT_SANITIZE OR ZT_FUZZ)
 endif()
 if(ZT_SANITIZE)
   add_compile_options(-fsanitize=${ZT_SANITIZE} -fno-sanitize-recover=all)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC's manual: sanitizers raise the rate of false -Wmaybe-uninitialized
+    # warnings (here in libstdc++'s <regex> at -O1). Every other warning stays
+    # an error; the plain build keeps this one too.
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
   add_link_options(-fsanitize=${ZT_SANITIZE})
   message(STATUS "zynqtag: sanitizers ${ZT_SANITIZE}")
 endif()

@@ -24,8 +24,11 @@ TEST_PACKAGES=(
   clang-format git libgtest-dev
   # zynqtag-detect's GStreamer pipeline input in the tests (videotestsrc, appsink)
   gstreamer1.0-plugins-base
-  # fuzzing (libFuzzer) and sanitizers
+  # fuzzing (libFuzzer, clang's ASan + UBSan)
   clang libclang-rt-14-dev
+  # make sanitize-asan / sanitize-tsan build with gcc: its ASan, LSan, UBSan
+  # and TSan runtimes (build-essential's g++ brings them; named here anyway)
+  libasan8 liblsan0 libubsan1 libtsan2
   # armhf cross build of lib/ and tools/, and user-mode runs of it
   gcc-arm-linux-gnueabihf g++-arm-linux-gnueabihf qemu-user
   # the detector's tag families for armhf (multiarch; libapriltag-dev:armhf cannot be

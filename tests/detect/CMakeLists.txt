@@ -11,9 +11,30 @@ add_executable(zt-test-detect test_detect.cpp)
 target_link_libraries(zt-test-detect PRIVATE zynqtag zt_detect_scene zt_warnings GTest::gtest_main)
 target_compile_definitions(zt-test-detect PRIVATE ZT_DETECT_CLI="$<TARGET_FILE:zynqtag-detect>"
   ZT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-add_dependencies(zt-test-detect zynqtag-detect)
 include(GoogleTest)
-gtest_discover_tests(zt-test-detect DISCOVERY_TIMEOUT 60 PROPERTIES LABELS detect)
+# Under ASan + UBSan all but the sweeps (more scenes, sizes and families
+# through the functions the other tests run: the family sweep runs for
+# tag36h11 and tagCircle21h7, a square and a circle layout) and DetectCli
+# (zynqtag-detect, a program the sanitizer builds do not make); the worker
+# pool under TSan as well.
+set(zt_detect_threads Detect.WorkerPoolGivesTheSameDetections)
+set(zt_detect_others Detect.NoiseAndBlur:Detect.SmallTagsDownTo15Pixels:Detect.PerspectiveUpTo60Degrees:Detect.NoFalsePositivesOnTagFreeImages:DetectCli.*)
+foreach(f tag36h10 tag25h9 tag16h5 tagCircle49h12 tagStandard41h12 tagStandard52h13 tagCustom48h12)
+  string(APPEND zt_detect_others ":All/Families.*/${f}")
+endforeach()
+gtest_discover_tests(zt-test-detect DISCOVERY_TIMEOUT 60
+  TEST_FILTER "-${zt_detect_threads}:${zt_detect_others}" TEST_LIST zt_detect_tests)
+zt_gtest_labels(zt_detect_tests detect asan)
+gtest_discover_tests(zt-test-detect DISCOVERY_TIMEOUT 60
+  TEST_FILTER "${zt_detect_threads}" TEST_LIST zt_detect_thread_tests)
+zt_gtest_labels(zt_detect_thread_tests detect asan tsan)
+gtest_discover_tests(zt-test-detect DISCOVERY_TIMEOUT 60
+  TEST_FILTER "${zt_detect_others}" PROPERTIES LABELS detect)
+if(NOT ZT_SANITIZE)
+  add_dependencies(zt-test-detect zynqtag-detect)
+endif()
+add_dependencies(zt_asan_tests zt-test-detect)
+add_dependencies(zt_tsan_tests zt-test-detect)
 
 # rates on zt_render scenes against libapriltag (zt_apriltag_ref)
 add_executable(zt-test-detect-rates test_render_rates.cpp)

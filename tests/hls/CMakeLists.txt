@@ -59,8 +59,16 @@ add_test(NAME hls.csim_threaded_640x480
 add_test(NAME hls.csim_fifo_depth_1
   COMMAND zt_hls_csim --fifo-depth 1 --only "random 23x19" --only "random 97x61"
           --only "planes 5 canary" --only "impulses")
-set_tests_properties(hls.csim hls.csim_max_frame hls.csim_cosim_set hls.csim_threaded
-  hls.csim_threaded_640x480 hls.csim_fifo_depth_1 PROPERTIES LABELS hls TIMEOUT 900)
+set_tests_properties(hls.csim hls.csim_max_frame hls.csim_threaded_640x480
+  PROPERTIES LABELS hls TIMEOUT 900)
+# Under sanitizers the co-simulation set (every stage of the core, sequential
+# and threaded) and the 1-deep FIFOs; the threads under TSan too. hls.csim and
+# the larger frames run the same code over more pixels, for minutes.
+set_tests_properties(hls.csim_cosim_set PROPERTIES LABELS "hls;asan" TIMEOUT 900)
+set_tests_properties(hls.csim_threaded hls.csim_fifo_depth_1
+  PROPERTIES LABELS "hls;asan;tsan" TIMEOUT 900)
+add_dependencies(zt_asan_tests zt_hls_csim)
+add_dependencies(zt_tsan_tests zt_hls_csim)
 
 # The stand-ins declare what Xilinx's C simulation headers declare: the probe
 # prints every observable declaration and behaviour; its output must equal
@@ -192,7 +200,8 @@ add_executable(zt_hls_standin_test standin_test.cpp)
 target_link_libraries(zt_hls_standin_test PRIVATE zt_hls_core GTest::gtest_main zt_warnings
                       zt_hls_pragmas)
 add_test(NAME hls.standins COMMAND zt_hls_standin_test)
-set_tests_properties(hls.standins PROPERTIES LABELS hls TIMEOUT 60)
+set_tests_properties(hls.standins PROPERTIES LABELS "hls;asan" TIMEOUT 60)
+add_dependencies(zt_asan_tests zt_hls_standin_test)
 
 # Register map: the real sources must agree; the self-test proves the check
 # catches every kind of disagreement (altered copies of the same sources).
@@ -215,6 +224,8 @@ add_test(NAME hls.regmap_catches_altered_copy
           -P ${CMAKE_CURRENT_SOURCE_DIR}/regmap_altered.cmake)
 set_tests_properties(hls.regmap hls.regmap_selftest hls.regmap_catches_altered_copy
   PROPERTIES LABELS hls TIMEOUT 60)
+set_tests_properties(hls.regmap hls.regmap_selftest PROPERTIES LABELS "hls;asan")
+add_dependencies(zt_asan_tests zt_hls_regmap_check)
 
 # The Xilinx flows, dry-run in plain tclsh with recording stand-ins for the tool
 # commands (parts, clocks, steps, block-design wiring and addresses, names).

@@ -10,7 +10,15 @@ target_include_directories(zt_test_planes PRIVATE ${OpenCV_INCLUDE_DIRS})
 # The exhaustive sweeps run at -O2 even in debug builds: 66.6 million gradient pairs.
 target_compile_options(zt_test_planes PRIVATE -O2)
 include(GoogleTest)
-gtest_discover_tests(zt_test_planes PROPERTIES TIMEOUT 600)
+# Under ASan + UBSan all but the exhaustive sweep: its 66.6 million pairs run
+# the functions SinglePlaneFormsWithinDocumentedBounds samples, for minutes.
+set(zt_planes_sweep PixelMath.PolarWithinDocumentedBoundsExhaustive)
+gtest_discover_tests(zt_test_planes DISCOVERY_TIMEOUT 60 TEST_FILTER "-${zt_planes_sweep}"
+  TEST_LIST zt_planes_tests PROPERTIES TIMEOUT 600)
+zt_gtest_labels(zt_planes_tests planes asan)
+gtest_discover_tests(zt_test_planes DISCOVERY_TIMEOUT 60 TEST_FILTER "${zt_planes_sweep}"
+  PROPERTIES TIMEOUT 600 LABELS planes)
+add_dependencies(zt_asan_tests zt_test_planes)
 
 # zt_polar's constants follow from their definitions (minimax fits, scaled).
 find_program(ZT_PYTHON3 python3 REQUIRED)

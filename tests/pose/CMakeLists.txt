@@ -9,13 +9,16 @@ add_executable(test_pose_thesis test_pose_thesis.cpp)
 target_link_libraries(test_pose_thesis PRIVATE zt_pose_eval GTest::gtest_main zt_warnings)
 target_compile_definitions(test_pose_thesis PRIVATE
   ZT_THESIS_CASES="${CMAKE_CURRENT_SOURCE_DIR}/thesis_cases.txt")
-gtest_discover_tests(test_pose_thesis DISCOVERY_TIMEOUT 60 PROPERTIES LABELS pose)
+gtest_discover_tests(test_pose_thesis DISCOVERY_TIMEOUT 60 TEST_LIST test_pose_thesis_tests)
+zt_gtest_labels(test_pose_thesis_tests pose asan)
 
 add_executable(test_pose_unit test_pose_unit.cpp)
 target_link_libraries(test_pose_unit PRIVATE zynqtag opencv_core opencv_calib3d GTest::gtest_main
   zt_warnings)
 target_include_directories(test_pose_unit PRIVATE ${OpenCV_INCLUDE_DIRS})
-gtest_discover_tests(test_pose_unit DISCOVERY_TIMEOUT 60 PROPERTIES LABELS pose)
+gtest_discover_tests(test_pose_unit DISCOVERY_TIMEOUT 60 TEST_LIST test_pose_unit_tests)
+zt_gtest_labels(test_pose_unit_tests pose asan)
+add_dependencies(zt_asan_tests test_pose_thesis test_pose_unit)
 
 add_executable(test_pose_random test_pose_random.cpp)
 target_link_libraries(test_pose_random PRIVATE zt_pose_eval GTest::gtest_main zt_warnings)
