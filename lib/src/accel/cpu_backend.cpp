@@ -16,6 +16,7 @@
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <zynqtag/cpu_planes.hpp>
@@ -113,7 +114,7 @@ class CpuBackend final : public Backend {
         std::exception_ptr err;
         {
             std::lock_guard<std::mutex> lk(mu_);
-            err = j.error;
+            err = std::move(j.error);
             j.error = nullptr;
         }
         if (err)
@@ -221,7 +222,10 @@ class CpuBackend final : public Backend {
             }
             {
                 std::lock_guard<std::mutex> lk(mu_);
-                j.error = err;
+                // Moved, not copied: the worker keeps no reference, so the
+                // exception is destroyed by the caller that takes it, never
+                // here while the caller may still be reading it.
+                j.error = std::move(err);
                 if (j.map)
                     for (auto& m : maps_)
                         if (&m.map == j.map)
