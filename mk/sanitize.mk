@@ -25,7 +25,8 @@
 # Labelled tsan, the tests that run threads of the project:
 #   accel    zt_test_accel (the CPU backend's pipeline is a worker thread)
 #            but its sweep of synchronous calls, accel.c_api
-#   detect   Detect.WorkerPoolGivesTheSameDetections (2, 3, 4 threads)
+#   detect   Detect.WorkerPool* (the same detections and clusters with 2 to 8
+#            threads)
 #   hls      hls.csim_threaded, hls.csim_fifo_depth_1 (DATAFLOW processes as
 #            threads over FIFOs)
 # Left out, and why:
@@ -40,8 +41,8 @@
 #   libapriltag and the detector: minutes in the plain build already)
 #   under TSan, accel.no_heap_allocation_steady_state (90 frames through the
 #   pixel loops: the slowest test under TSan, on the pipeline AccelCpu.* runs)
-#   DetectAlloc.*: it replaces malloc itself (glibc's allocator interposed),
-#   which the sanitizers' runtimes own
+#   DetectAlloc.*, PoseAlloc.*: they replace malloc itself
+#   (glibc's allocator interposed), which the sanitizers' runtimes own
 #   the programs' own tests (cli.*, track.*, detect.cli, DetectCli.*,
 #   PoseCli.*, the renderer's): they need the tools built instrumented
 #   scripts and compile checks that run no project code (format.*, the

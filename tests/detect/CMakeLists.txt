@@ -16,8 +16,8 @@ include(GoogleTest)
 # through the functions the other tests run: the family sweep runs for
 # tag36h11 and tagCircle21h7, a square and a circle layout) and DetectCli
 # (zynqtag-detect, a program the sanitizer builds do not make); the worker
-# pool under TSan as well.
-set(zt_detect_threads Detect.WorkerPoolGivesTheSameDetections)
+# pool's tests (Detect.WorkerPool*) under TSan as well.
+set(zt_detect_threads Detect.WorkerPool*)
 set(zt_detect_others Detect.NoiseAndBlur:Detect.SmallTagsDownTo15Pixels:Detect.PerspectiveUpTo60Degrees:Detect.NoFalsePositivesOnTagFreeImages:DetectCli.*)
 foreach(f tag36h10 tag25h9 tag16h5 tagCircle49h12 tagStandard41h12 tagStandard52h13 tagCustom48h12)
   string(APPEND zt_detect_others ":All/Families.*/${f}")
