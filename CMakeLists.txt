@@ -15,6 +15,10 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(ZT_CROSS_ARMHF "cross build for armhf (library and tools only)" OFF)
+# armhf: the root of Debian's armhf packages with OpenCV (`make armhf` unpacks it,
+# tests/vm/fetch.sh sysroot); without it the cross build has the library,
+# zynqtag-track and the test programs, not the programs that read pictures.
+set(ZT_ARMHF_SYSROOT "" CACHE PATH "armhf: the sysroot with OpenCV (make armhf sets it)")
 option(ZT_WERROR "treat warnings as errors in project code" ON)
 # The programs of tools/ (OpenCV); OFF with BUILD_TESTING=OFF builds the library
 # alone, which needs neither OpenCV nor GoogleTest (tests/install checks it).
@@ -47,7 +51,7 @@ if(ZT_FUZZ)
   return()
 endif()
 
-# Host-only dependencies (not installed for armhf).
+# Host-only dependencies (not installed for armhf); OpenCV for armhf from the sysroot.
 if(NOT ZT_CROSS_ARMHF)
   if(ZT_TOOLS)
     find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
@@ -55,6 +59,8 @@ if(NOT ZT_CROSS_ARMHF)
   if(BUILD_TESTING)
     find_package(GTest REQUIRED)
   endif()
+elseif(ZT_TOOLS AND ZT_ARMHF_SYSROOT)
+  include(cmake/armhf-opencv.cmake)
 endif()
 find_package(PkgConfig REQUIRED)
 

@@ -38,9 +38,14 @@ build: $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
 # The library and tools cross-built for the Cortex-A9 (NEON), so the target never rots.
+# OpenCV for the programs that read pictures comes from Debian's armhf packages,
+# pinned in tests/vm/pins.txt and unpacked into $(ARMHF_SYSROOT) (downloaded once).
+ARMHF_SYSROOT ?= $(abspath $(BUILD))/armhf-sysroot
 armhf:
+	ZT_ARMHF_SYSROOT=$(ARMHF_SYSROOT) tests/vm/fetch.sh sysroot
 	cmake -S . -B $(BUILD_ARM) -DCMAKE_BUILD_TYPE=$(CMAKE_TYPE) \
-	      -DCMAKE_TOOLCHAIN_FILE=$(CURDIR)/cmake/armhf-toolchain.cmake
+	      -DCMAKE_TOOLCHAIN_FILE=$(CURDIR)/cmake/armhf-toolchain.cmake \
+	      -DZT_ARMHF_SYSROOT=$(ARMHF_SYSROOT)
 	cmake --build $(BUILD_ARM) -j $(JOBS)
 
 demo: setup-demo

@@ -2,7 +2,8 @@
 # Installs the Debian packages zynqtag needs, and only those that are missing.
 # Idempotent: a second run installs nothing. Must run as root (make demo / make test
 # call it first). The armhf architecture is added because the VM bench downloads
-# armhf kernels and v4l-utils with `apt-get download`.
+# armhf kernels and v4l-utils, and `make armhf` the OpenCV sysroot of its
+# programs, with `apt-get download` (tests/vm/pins.txt; nothing installed).
 set -euo pipefail
 
 # One list, one place, in two profiles:

@@ -5,9 +5,13 @@
 #   build/vm/<series>/env.sh      the resolve.sh assignments
 #   build/vm/gst/root/            GStreamer's pinned packages (armhf), for the guest
 #   build/vm/userland/root/       the guest userland: every "guest" pin (armhf)
+#   build/armhf-sysroot/          make armhf's sysroot: every "sysroot" pin (armhf),
+#                                 OpenCV for the cross build and the qemu-arm runs
+#                                 (ZT_ARMHF_SYSROOT names another folder)
 # A second run with the same versions downloads nothing.
 #
 #   tests/vm/fetch.sh 6.1 6.12 [debug]   (debug: tests/vm/debug-kernel.sh)
+#   tests/vm/fetch.sh sysroot            the armhf sysroot alone
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/../.." && pwd)
@@ -26,16 +30,21 @@ while read -r _ _ suite pkg ver; do
 	VER[$pkg]=$ver SUITE[$pkg]=$suite
 done < <(grep -v '^#' "$pins")
 arch_of() { echo "${1#*:}"; }
-debfile() { # pkg:arch -> path of the cached .deb of the pinned version
+debpath() { # pkg:arch -> DEB, the path of the cached .deb of the pinned version
 	local name=${1%%:*} ver=${VER[$1]:?$1 is not pinned in $pins}
-	echo "$debs/${name}_${ver//:/%3a}_$(arch_of "$1").deb"
+	DEB=$debs/${name}_${ver//:/%3a}_${1#*:}.deb
+}
+debfile() { # pkg:arch -> path of the cached .deb of the pinned version
+	debpath "$1"
+	echo "$DEB"
 }
 download() { # pkg:arch ... -> into $debs unless the pinned .deb is there
 	local p name suite
 	local -A want=()
 	for p in "$@"; do
 		[ -n "${VER[$p]:-}" ] || { echo "fetch: $p is not pinned in $pins" >&2; exit 1; }
-		[ -s "$(debfile "$p")" ] && continue
+		debpath "$p"
+		[ -s "$DEB" ] && continue
 		name=${p%%:*}
 		case "$(arch_of "$p")" in all) ;; *) name=$p ;; esac
 		want[${SUITE[$p]}]+=" $name=${VER[$p]}"
@@ -58,6 +67,54 @@ unpack() { # root pkg:arch...
 		dpkg-deb -x "$(debfile "$p")" "$root"
 	done
 }
+
+# --- the armhf sysroot: every "sysroot" pin unpacked into one root ---
+# The packages are not installed: what their maintainer scripts would do that
+# the programs need is done here (the links update-alternatives makes for
+# libblas.so.3 and liblapack.so.3), and an empty etc/ld.so.cache keeps the
+# loader under `qemu-arm -L` off the host's cache. Then every library that an
+# ELF file of the root needs must be in the root.
+sysroot() {
+	local root=${ZT_ARMHF_SYSROOT:-$top/build/armhf-sysroot} stamp f lib d missing=0
+	local multi=arm-linux-gnueabihf
+	local -a sargs
+	mapfile -t sargs < <(awk '$1 == "sysroot" { print $4 }' "$pins")
+	[ ${#sargs[@]} -gt 0 ] || { echo "fetch: $pins has no sysroot pins (tests/vm/pin.sh sysroot)" >&2; exit 1; }
+	download "${sargs[@]}"
+	stamp=$(awk '$1 == "sysroot" { print $4, $5 }' "$pins" | sha1sum | cut -c1-12)
+	if [ "$(cat "$root/.zt-stamp" 2>/dev/null)" = "$stamp" ]; then
+		echo "fetch: sysroot ready: ${#sargs[@]} packages in $root"
+		return
+	fi
+	rm -rf "$root"
+	mkdir -p "$root/etc" "$root/usr/lib/$multi"
+	# the libraries and headers only (no documentation, data, programs or static libraries)
+	# shellcheck disable=SC2016 # $1 and $2 are the inner sh's
+	for p in "${sargs[@]}"; do debpath "$p" && echo "$DEB"; done |
+		xargs -P 2 -I{} sh -c 'dpkg-deb --fsys-tarfile "$1" | tar -x -C "$2" --exclude=./usr/share \
+			--exclude=./usr/bin --exclude=./usr/sbin --exclude=./etc --exclude="*.a"' sh {} "$root"
+	while read -r f lib; do
+		for d in lib/$multi usr/lib/$multi lib usr/lib; do [ -e "$root/$d/$lib" ] && continue 2; done
+		d=$(find "$root/usr/lib/$multi" -mindepth 2 -name "$lib" | head -n 1)
+		if [ -n "$d" ]; then
+			ln -s "${d#"$root/usr/lib/$multi/"}" "$root/usr/lib/$multi/$lib"
+		else
+			echo "fetch: sysroot: $lib (needed by ${f#"$root"}) is in no pinned package" >&2
+			missing=1
+		fi
+	done < <(find "$root"/lib/$multi "$root"/usr/lib/$multi "$root"/lib "$root"/usr/lib -maxdepth 1 -name '*.so*' -type f -print0 | xargs -0 readelf -d 2>/dev/null |
+		awk '/^File: / { f = $2 } /\(NEEDED\)/ { gsub(/[][]/, "", $5); if (!($5 in seen)) print f, $5; seen[$5] = 1 }')
+	[ $missing = 0 ] || { echo "fetch: tests/vm/pin.sh sysroot resolves the closure again" >&2; exit 1; }
+	: >"$root/etc/ld.so.cache"
+	echo "$stamp" >"$root/.zt-stamp"
+	echo "fetch: sysroot ready: ${#sargs[@]} packages unpacked into $root"
+}
+
+# `fetch.sh sysroot` alone needs none of the VM's packages
+if [ "$*" = sysroot ]; then
+	sysroot
+	exit 0
+fi
 
 # --- userland (shared by both kernels): every "guest" pin ---
 mapfile -t uargs < <(awk '$1 == "guest" { print $4 }' "$pins")
@@ -83,6 +140,10 @@ fi
 
 # --- kernels ---
 for series in "$@"; do
+	if [ "$series" = sysroot ]; then
+		sysroot
+		continue
+	fi
 	if [ "$series" = debug ]; then
 		# built from Debian's linux-source, not downloaded
 		"$here/debug-kernel.sh" || exit 1

@@ -6,7 +6,9 @@
 # commit. Run this on purpose (e.g. when fetch.sh reports that a pinned
 # version has left the mirror), review the diff, run make vm-test, commit.
 #
-#   tests/vm/pin.sh            all kernel series and the guest userland
+#   tests/vm/pin.sh            every group: the kernel series, the guest
+#                              userland, GStreamer, the armhf sysroot
+#   tests/vm/pin.sh sysroot    the armhf sysroot alone (the other lines kept)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/../.." && pwd)
@@ -32,6 +34,19 @@ GST_SUITE=trixie
 GST_PKGS=(gstreamer1.0-tools libgstreamer1.0-0 gstreamer1.0-plugins-base
 	libgstreamer-plugins-base1.0-0 gstreamer1.0-plugins-good libglib2.0-0t64
 	liborc-0.4-0t64 libgudev-1.0-0 libatomic1 libpcre2-8-0 libffi8 libcap2)
+
+# The armhf sysroot of `make armhf` (docs/board.md, section 6): OpenCV's modules
+# that zynqtag-detect, -planes and -bench link (their -dev packages for the
+# headers), libapriltag and libdrm (what libzynqtag links) and the C and C++
+# runtime, with exactly the libraries their ELF files load (DT_NEEDED, found
+# with readelf in the unpacked packages, to closure), not the packages' whole
+# dependency closure (libopencv-core406 alone pulls in Mesa and X through
+# libglx0; imgcodecs' libgdal32 a database client, a PDF renderer, ...).
+SYSROOT_SUITE=bookworm
+SYSROOT_PKGS=(libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406 libopencv-videoio406
+	libopencv-calib3d406 libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+	libopencv-videoio-dev libopencv-calib3d-dev libopencv-features2d-dev libopencv-flann-dev
+	libapriltag3 libdrm2 libc6 libstdc++6 libgcc-s1)
 
 policy_ver() { # suite pkg:arch -> candidate version
 	zt_apt "$1" apt-cache policy "$2" | awk '$1 == "Candidate:" { print $2; exit }'
@@ -92,15 +107,101 @@ gst() {
 	done
 }
 
+# The DT_NEEDED closure of SYSROOT_PKGS: download the packages (armhf, or all),
+# unpack each alone, and add, from the direct Depends of the packages taken so
+# far, those that ship a library some taken ELF file needs and no taken package
+# ships; until none is missing. Debian's shlibs dependencies guarantee that the
+# package shipping a needed library is among the needer's direct Depends.
+sysroot() {
+	local p f s c line
+	w=$(mktemp -d) # (global: the EXIT trap removes it)
+	trap 'rm -rf "$w"' EXIT
+	mkdir -p "$w/debs" "$w/pkg"
+	local -A taken=() tried=() deps=()
+	armhf_apt() { zt_apt "$SYSROOT_SUITE" "$@" -o APT::Architecture=armhf; }
+	fetch() { # names... -> $w/pkg/<name>/ (each unpacked alone) and its .prov/.need
+		local want=() p f
+		for p in "$@"; do [ -n "${tried[$p]:-}" ] || { tried[$p]=1; want+=("$p"); }; done
+		[ ${#want[@]} -gt 0 ] || return 0
+		# one by one only when the batch fails (a virtual name among them)
+		(cd "$w/debs" && armhf_apt apt-get download -q "${want[@]}" >/dev/null 2>&1) ||
+			for p in "${want[@]}"; do
+				(cd "$w/debs" && armhf_apt apt-get download -q "$p" >/dev/null 2>&1) ||
+					echo "pin.sh: sysroot: cannot download $p (virtual?), not followed" >&2
+			done
+		for p in "${want[@]}"; do
+			f=$(compgen -G "$w/debs/${p}_*.deb" | head -n 1) || continue
+			mkdir -p "$w/pkg/$p" && dpkg-deb -x "$f" "$w/pkg/$p"
+			find "$w/pkg/$p" \( -type f -o -type l \) -name '*.so*' -printf '%f\n' | sort -u >"$w/pkg/$p.prov"
+			find "$w/pkg/$p" -type f \( -name '*.so*' -o -perm -u+x \) -print0 |
+				xargs -0 -r readelf -d 2>/dev/null | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p' |
+				sort -u >"$w/pkg/$p.need" || true # (readelf fails on the files that are no ELF)
+		done
+	}
+	depends_of() { # names... -> deps[name]: the first alternative of each (Pre-)Depends
+		armhf_apt apt-cache show --no-all-versions "$@" 2>/dev/null | awk '
+			/^Package:/ { if (p != "") print p, d; p = $2; d = "" }
+			/^(Pre-)?Depends:/ { sub(/^[^:]*: */, ""); n = split($0, a, / *, */)
+				for (i = 1; i <= n; i++) { split(a[i], b, / *[|] */); x = b[1]
+					sub(/[ :(].*/, "", x); d = d " " x } }
+			END { if (p != "") print p, d }' >"$w/deps"
+		while read -r p line; do deps[$p]=$line; done <"$w/deps"
+	}
+	fetch "${SYSROOT_PKGS[@]}"
+	for p in "${SYSROOT_PKGS[@]}"; do taken[$p]=1; done
+	depends_of "${SYSROOT_PKGS[@]}"
+	while :; do
+		local -a missing=() cand=() new=()
+		mapfile -t missing < <(for p in "${!taken[@]}"; do cat "$w/pkg/$p.need"; done | sort -u |
+			comm -23 - <(for p in "${!taken[@]}"; do cat "$w/pkg/$p.prov"; done | sort -u))
+		[ ${#missing[@]} -gt 0 ] || break
+		# shellcheck disable=SC2086 # deps[] holds words
+		mapfile -t cand < <(for p in "${!taken[@]}"; do printf '%s\n' ${deps[$p]:-}; done | sort -u |
+			while read -r c; do [ -n "${taken[$c]:-}" ] || echo "$c"; done)
+		fetch "${cand[@]}"
+		for c in "${cand[@]}"; do
+			[ -s "$w/pkg/$c.prov" ] || continue
+			if grep -qxFf <(printf '%s\n' "${missing[@]}") "$w/pkg/$c.prov"; then
+				taken[$c]=1
+				new+=("$c")
+			fi
+		done
+		if [ ${#new[@]} -eq 0 ]; then
+			echo "pin.sh: sysroot: no dependency ships ${missing[*]}" >&2
+			return 1
+		fi
+		depends_of "${new[@]}"
+	done
+	for p in $(printf '%s\n' "${!taken[@]}" | sort); do
+		f=$(compgen -G "$w/debs/${p}_*.deb" | head -n 1)
+		case "$p" in *-dev) s=dev ;; *) s=lib ;; esac
+		printf '%-12s %-8s %-9s %-44s %s\n' sysroot "$s" "$SYSROOT_SUITE" \
+			"$p:$(dpkg-deb -f "$f" Architecture)" "$(dpkg-deb -f "$f" Version)"
+	done
+}
+
+groups=${1:-all}
+case "$groups" in
+all | sysroot) ;;
+*) echo "usage: tests/vm/pin.sh [sysroot]" >&2; exit 2 ;;
+esac
 out=$here/pins.txt
+what="every group"
+[ "$groups" = all ] || what="group $groups; the others as pinned before"
 {
-	echo "# The exact Debian packages the VM bench uses; written by tests/vm/pin.sh"
-	echo "# ($(date -u +%Y-%m-%d) from $(zt_mirror)), read by resolve.sh, fetch.sh, run.sh"
-	echo "# and scripts/setup.sh. Change it only by running pin.sh and committing."
+	echo "# The exact Debian packages the VM bench and the armhf sysroot use; written by"
+	echo "# tests/vm/pin.sh ($(date -u +%Y-%m-%d) from $(zt_mirror): $what),"
+	echo "# read by resolve.sh, fetch.sh, run.sh and scripts/setup.sh. Change it only by"
+	echo "# running pin.sh and committing."
 	printf '# %-10s %-8s %-9s %-44s %s\n' group role suite package:arch version
-	for s in "${SERIES[@]}"; do kernel_series "$s"; done
-	guest
-	gst
+	if [ "$groups" = all ]; then
+		for s in "${SERIES[@]}"; do kernel_series "$s"; done
+		guest
+		gst
+	else
+		grep -v '^#' "$out" | awk '$1 != "sysroot"'
+	fi
+	sysroot
 } >"$out.tmp"
 if grep -qE ' (\(none\))?$' "$out.tmp"; then
 	echo "pin.sh: some package has no candidate:" >&2

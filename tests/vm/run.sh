@@ -173,10 +173,14 @@ build_initramfs() { # series -> $d/initrd.gz
 		mkdir -p "$ir/zt/data/$(basename "$h" .host)"
 		cp -a "$vm/hostdata/$(basename "$h" .host)/." "$ir/zt/data/$(basename "$h" .host)/"
 	done
-	# the armhf build of lib/ and tools/ for the hooks
+	# the armhf build of lib/ and tools/ for the hooks: the programs that need
+	# only the library (those that read pictures through OpenCV stay out: the
+	# guest has no OpenCV, and its closure would not fit the initramfs)
 	local arm=$top/build-armhf
 	if [ -d "$arm/bin" ]; then
-		cp -a "$arm/bin/." "$ir/opt/zt/bin/"
+		for f in "$arm"/bin/*; do
+			readelf -d "$f" 2>/dev/null | grep -q 'Shared library: \[libopencv_' || cp -a "$f" "$ir/opt/zt/bin/"
+		done
 		find "$arm" -name 'lib*.so*' \( -type f -o -type l \) -exec cp -a {} "$ir/opt/zt/lib/" \;
 		copy_needed "$ir"
 	fi

@@ -1,7 +1,8 @@
 # zynqtag-bench: every bench_<mode>.cpp in this folder is one mode; modes
 # register themselves (ZT_BENCH_MODE), so adding a mode touches only its file.
-# Modes that need host-only libraries (OpenCV, libapriltag) are host-only.
-if(ZT_CROSS_ARMHF)
+# It needs OpenCV and libapriltag (for armhf: the sysroot of `make armhf`, and
+# libapriltag3:armhf as lib/src/detect links it).
+if(NOT OpenCV_FOUND)
   return()
 endif()
 file(GLOB zt_bench_modes CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)

@@ -19,8 +19,8 @@ target_compile_definitions(zt_cli PRIVATE ZT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(zt_cli PUBLIC zynqtag PRIVATE zt_warnings)
 
 # zt_media: pictures and videos read with one clear message per unreadable
-# file (OpenCV, so host only).
-if(NOT ZT_CROSS_ARMHF)
+# file (OpenCV: the host's, or for armhf the sysroot's).
+if(OpenCV_FOUND)
   add_library(zt_media STATIC media.cpp)
   target_include_directories(zt_media PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_include_directories(zt_media SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -1,5 +1,6 @@
-# zynqtag-planes: the pixel front on one image, planes written as pictures.
-if(ZT_CROSS_ARMHF)
+# zynqtag-planes: the pixel front on one image, planes written as pictures
+# (OpenCV: for armhf, from the sysroot of `make armhf`).
+if(NOT OpenCV_FOUND)
   return()
 endif()
 add_executable(zynqtag-planes main.cpp)

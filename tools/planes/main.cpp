@@ -46,6 +46,29 @@ void write_png(const std::string& path, const cv::Mat& m) {
         throw zt::IoError(path + ": cannot write the picture");
 }
 
+// Full-saturation HSV to BGR in integers (hue 0..179 as OpenCV's 8-bit HSV,
+// value 0..255), so the theta picture is the same on every machine: OpenCV's
+// cvtColor converts through floats with SIMD code of its own per CPU, and its
+// pictures differ in the last bit between the host and the board.
+cv::Vec3b hue_to_bgr(unsigned hue, unsigned v) {
+    const unsigned sector = hue / 30 % 6, up = (v * (hue % 30) + 15) / 30, down = v - up;
+    const auto c = [](unsigned x) { return static_cast<uchar>(x); };
+    switch (sector) {
+        case 0:
+            return {0, c(up), c(v)};
+        case 1:
+            return {0, c(v), c(down)};
+        case 2:
+            return {c(up), c(v), 0};
+        case 3:
+            return {c(v), c(down), 0};
+        case 4:
+            return {c(v), 0, c(up)};
+        default:
+            return {c(down), 0, c(v)};
+    }
+}
+
 template <class T>
 void write_raw(const std::string& path, const zt::PlaneView<T>& p) {
     std::ofstream f(path, std::ios::binary);
@@ -112,13 +135,10 @@ void run(const std::string& path, const std::string& out, double sigma, bool ref
     mag16.convertTo(mag8, CV_8U, 1.0 / 16.0);
     write_png(base + "-magnitude.png", mag8);
     // Theta for the eye: hue = direction, brightness = magnitude.
-    cv::Mat hsv(t.height, t.width, CV_8UC3);
+    cv::Mat bgr(t.height, t.width, CV_8UC3);
     for (int y = 0; y < t.height; ++y)
         for (int x = 0; x < t.width; ++x)
-            hsv.at<cv::Vec3b>(y, x) = {static_cast<uchar>(t.at(x, y) * 180u >> 16), 255,
-                                       mag8.at<uchar>(y, x)};
-    cv::Mat bgr;
-    cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+            bgr.at<cv::Vec3b>(y, x) = hue_to_bgr(t.at(x, y) * 180u >> 16, mag8.at<uchar>(y, x));
     write_png(base + "-theta.png", bgr);
     if (raw) {
         write_raw(base + ".blur.raw", b);

@@ -1,15 +1,23 @@
 # zynqtag-render and zt_render, the scene renderer the tests and benches call
 # directly; zt_apriltag_ref, libapriltag's detector and pose as the reference;
 # zt_pose_eval, the pose evaluation shared by tests/pose and `zynqtag-bench
-# pose`. Host only: they need libapriltag (the families' bits) and OpenCV
-# (image files, blur, solvePnP), neither of which is installed for armhf.
-if(ZT_CROSS_ARMHF)
+# pose`. They need libapriltag (the families' bits) and OpenCV (image files,
+# blur, solvePnP): for armhf, libapriltag3:armhf as lib/src/detect links it
+# (its -dev package cannot be co-installed with the amd64 one, so no
+# pkg-config file) and OpenCV from the sysroot of `make armhf`.
+if(NOT OpenCV_FOUND)
   return()
 endif()
-pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
+add_library(zt_apriltag INTERFACE)
+if(ZT_CROSS_ARMHF)
+  target_link_libraries(zt_apriltag INTERFACE ${ZT_APRILTAG_LIB})
+else()
+  pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
+  target_link_libraries(zt_apriltag INTERFACE PkgConfig::APRILTAG)
+endif()
 add_library(zt_render STATIC render.cpp families.cpp truth_json.cpp)
 target_include_directories(zt_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(zt_render PUBLIC zynqtag PkgConfig::APRILTAG
+target_link_libraries(zt_render PUBLIC zynqtag zt_apriltag
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs zt_warnings)
 add_executable(zynqtag-render main.cpp)
 target_link_libraries(zynqtag-render PRIVATE zt_render zt_warnings)

@@ -1,7 +1,8 @@
 # zynqtag-track: camera or video in, MAVLink 2 and JSON Lines out (host and
 # armhf; the command line is tools/common's zt_cli, on CLI11). Video files and
-# non-PGM images are read through OpenCV where the build has it; PGM images and
-# V4L2 cameras need nothing but the library.
+# non-PGM images are read through OpenCV in the host build; PGM images and V4L2
+# cameras need nothing but the library, and the armhf build stays so (on the
+# board, and in the VM bench's guest, it runs without OpenCV).
 add_library(zt_mavlink STATIC mavlink.cpp)
 target_include_directories(zt_mavlink PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(zt_mavlink PRIVATE zt_warnings)
@@ -9,7 +10,7 @@ target_link_libraries(zt_mavlink PRIVATE zt_warnings)
 add_executable(zynqtag-track main.cpp flight.cpp link.cpp source.cpp)
 target_link_libraries(zynqtag-track PRIVATE zynqtag zt_mavlink zt_cli zt_warnings)
 target_compile_definitions(zynqtag-track PRIVATE ZT_VERSION="${PROJECT_VERSION}")
-if(OpenCV_FOUND)
+if(OpenCV_FOUND AND NOT ZT_CROSS_ARMHF)
   target_compile_definitions(zynqtag-track PRIVATE ZT_TRACK_OPENCV)
   target_link_libraries(zynqtag-track PRIVATE ${OpenCV_LIBS})
   target_include_directories(zynqtag-track SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
