@@ -167,31 +167,41 @@ bool refine_side(const GrayView& im, const Vec2& a, const Vec2& b, double sign, 
 
 }  // namespace
 
-void refine_quad(const GrayView& im, Vec2 c[4], bool light_inside) {
-    const double sign = light_inside ? -1.0 : 1.0;
-    double minside = 1e30;
+double quad_min_side(const Vec2 c[4]) {
+    double m = 1e30;
     for (int k = 0; k < 4; k++)
-        minside = std::min(minside, dist(c[k], c[(k + 1) & 3]));
-    for (int pass = 0; pass < 3; pass++) {
-        const double range = pass == 0 ? 2.0 : 1.25;
-        Vec2 l0[4], l1[4];
-        bool ok[4];
-        for (int k = 0; k < 4; k++)
-            ok[k] = refine_side(im, c[k], c[(k + 1) & 3], sign, range, l0[k], l1[k]);
-        Vec2 nc[4];
-        for (int k = 0; k < 4; k++) {
-            const int prev = (k + 3) & 3;
-            Vec2 a0 = ok[prev] ? l0[prev] : c[prev], a1 = ok[prev] ? l1[prev] : c[k];
-            Vec2 b0 = ok[k] ? l0[k] : c[k], b1 = ok[k] ? l1[k] : c[(k + 1) & 3];
-            if (!intersect(a0, a1, b0, b1, nc[k]))
-                return;
-            // a refinement that moves a corner far is a wrong edge, not a better one
-            if (dist(nc[k], c[k]) > std::max(1.0, 0.25 * minside))
-                return;
-        }
-        for (int k = 0; k < 4; k++)
-            c[k] = nc[k];
+        m = std::min(m, dist(c[k], c[(k + 1) & 3]));
+    return m;
+}
+
+bool refine_quad_pass(const GrayView& im, Vec2 c[4], bool light_inside, int pass, double minside) {
+    const double sign = light_inside ? -1.0 : 1.0;
+    const double range = pass == 0 ? 2.0 : 1.25;
+    Vec2 l0[4], l1[4];
+    bool ok[4];
+    for (int k = 0; k < 4; k++)
+        ok[k] = refine_side(im, c[k], c[(k + 1) & 3], sign, range, l0[k], l1[k]);
+    Vec2 nc[4];
+    for (int k = 0; k < 4; k++) {
+        const int prev = (k + 3) & 3;
+        Vec2 a0 = ok[prev] ? l0[prev] : c[prev], a1 = ok[prev] ? l1[prev] : c[k];
+        Vec2 b0 = ok[k] ? l0[k] : c[k], b1 = ok[k] ? l1[k] : c[(k + 1) & 3];
+        if (!intersect(a0, a1, b0, b1, nc[k]))
+            return false;
+        // a refinement that moves a corner far is a wrong edge, not a better one
+        if (dist(nc[k], c[k]) > std::max(1.0, 0.25 * minside))
+            return false;
     }
+    for (int k = 0; k < 4; k++)
+        c[k] = nc[k];
+    return true;
+}
+
+void refine_quad(const GrayView& im, Vec2 c[4], bool light_inside) {
+    const double minside = quad_min_side(c);
+    for (int pass = 0; pass < kRefinePasses; pass++)
+        if (!refine_quad_pass(im, c, light_inside, pass, minside))
+            return;
 }
 
 void draw_line(const Plane8& im, const Vec2& a, const Vec2& b, uint8_t v) {

@@ -98,6 +98,14 @@ inline double sample_bilinear(const GrayView& im, double px, double py) {
 // is lighter than its outside. Leaves c unchanged where refinement fails.
 void refine_quad(const GrayView& im, Vec2 c[4], bool light_inside);
 
+// refine_quad pass by pass: kRefinePasses passes, the first looking 2 px to
+// either side of each side, the others 1.25 px; minside is the shortest side
+// of the corners before the first pass (quad_min_side). A pass that fails
+// leaves c unchanged and returns false, and refine_quad makes no further pass.
+constexpr int kRefinePasses = 3;
+double quad_min_side(const Vec2 c[4]);
+bool refine_quad_pass(const GrayView& im, Vec2 c[4], bool light_inside, int pass, double minside);
+
 // A line segment drawn into a debug picture.
 void draw_line(const Plane8& im, const Vec2& a, const Vec2& b, uint8_t v);
 

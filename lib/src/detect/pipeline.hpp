@@ -354,12 +354,18 @@ struct DecodeSet {
 class DecodeStage {
   public:
     DecodeStage(const DetectorParams& p, const std::vector<TagFamily>& fams, int threads);
-    // coarse_first: decode the fitted corners first and refine only what decodes
+    // coarse_first: decode the fitted corners first (small quads: after one
+    // refinement pass) and refine fully only the quads that come near a code
     DecodeSet run(const FrameInput& f, const QuadSet& q, WorkerPool& pool, bool coarse_first);
     size_t bytes() const { return results_.capacity() * sizeof(QuadResult); }
 
   private:
     void decode_quad(const FrameInput& f, Quad& q, QuadResult* res, bool coarse_first, int worker);
+    // whether a family of the polarity decodes the corners c or comes within
+    // kCoarseSlack bits more than it corrects
+    bool near_a_code(const FrameInput& f, const Vec2 c[4], bool light_inside, int worker);
+    // whether a bit cell of a family of the polarity is below kCoarseMinCellPx
+    bool small_cells(double min_side, bool light_inside) const;
 
     bool refine_;
     double sharpening_;
