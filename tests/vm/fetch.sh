@@ -25,29 +25,33 @@ pins=${ZT_VM_PINS:-$here/pins.txt}
 [ -s "$pins" ] || { echo "fetch: $pins missing (tests/vm/pin.sh writes it)" >&2; exit 1; }
 
 # Versions and suites come from pins.txt only: nothing is resolved here.
-declare -A VER SUITE
+# A pin is named suite/package:arch: the same package:arch may be pinned from
+# two suites (the guest's Debian 13 libc6 and the sysroot's Debian 12 one).
+declare -A VER
 while read -r _ _ suite pkg ver; do
-	VER[$pkg]=$ver SUITE[$pkg]=$suite
+	VER[$suite/$pkg]=$ver
 done < <(grep -v '^#' "$pins")
-arch_of() { echo "${1#*:}"; }
-debpath() { # pkg:arch -> DEB, the path of the cached .deb of the pinned version
-	local name=${1%%:*} ver=${VER[$1]:?$1 is not pinned in $pins}
-	DEB=$debs/${name}_${ver//:/%3a}_${1#*:}.deb
+pins_of() { # group -> its pins, one suite/package:arch per line
+	awk -v g="$1" '$1 == g { print $3 "/" $4 }' "$pins"
 }
-debfile() { # pkg:arch -> path of the cached .deb of the pinned version
+debpath() { # suite/pkg:arch -> DEB, the path of the cached .deb of the pinned version
+	local p=${1#*/} ver=${VER[$1]:?$1 is not pinned in $pins}
+	DEB=$debs/${p%%:*}_${ver//:/%3a}_${p#*:}.deb
+}
+debfile() { # suite/pkg:arch -> path of the cached .deb of the pinned version
 	debpath "$1"
 	echo "$DEB"
 }
-download() { # pkg:arch ... -> into $debs unless the pinned .deb is there
-	local p name suite
+download() { # suite/pkg:arch ... -> into $debs unless the pinned .deb is there
+	local id p name
 	local -A want=()
-	for p in "$@"; do
-		[ -n "${VER[$p]:-}" ] || { echo "fetch: $p is not pinned in $pins" >&2; exit 1; }
-		debpath "$p"
+	for id in "$@"; do
+		[ -n "${VER[$id]:-}" ] || { echo "fetch: $id is not pinned in $pins" >&2; exit 1; }
+		debpath "$id"
 		[ -s "$DEB" ] && continue
-		name=${p%%:*}
-		case "$(arch_of "$p")" in all) ;; *) name=$p ;; esac
-		want[${SUITE[$p]}]+=" $name=${VER[$p]}"
+		p=${id#*/} name=${p%%:*}
+		case "${p#*:}" in all) ;; *) name=$p ;; esac
+		want[${id%%/*}]+=" $name=${VER[$id]}"
 	done
 	for suite in "${!want[@]}"; do
 		echo "fetch: apt-get download ($suite)${want[$suite]}"
@@ -78,7 +82,7 @@ sysroot() {
 	local root=${ZT_ARMHF_SYSROOT:-$top/build/armhf-sysroot} stamp f lib d missing=0
 	local multi=arm-linux-gnueabihf
 	local -a sargs
-	mapfile -t sargs < <(awk '$1 == "sysroot" { print $4 }' "$pins")
+	mapfile -t sargs < <(pins_of sysroot)
 	[ ${#sargs[@]} -gt 0 ] || { echo "fetch: $pins has no sysroot pins (tests/vm/pin.sh sysroot)" >&2; exit 1; }
 	download "${sargs[@]}"
 	stamp=$(awk '$1 == "sysroot" { print $4, $5 }' "$pins" | sha1sum | cut -c1-12)
@@ -117,7 +121,7 @@ if [ "$*" = sysroot ]; then
 fi
 
 # --- userland (shared by both kernels): every "guest" pin ---
-mapfile -t uargs < <(awk '$1 == "guest" { print $4 }' "$pins")
+mapfile -t uargs < <(pins_of guest)
 download "${uargs[@]}"
 stamp=$(printf '%s\n' "${uargs[@]}" | while read -r p; do basename "$(debfile "$p")"; done | sha1sum | cut -c1-12)
 if [ "$(cat "$out/userland/stamp" 2>/dev/null)" != "$stamp" ]; then
@@ -127,7 +131,7 @@ if [ "$(cat "$out/userland/stamp" 2>/dev/null)" != "$stamp" ]; then
 fi
 
 # --- GStreamer for the guest (the v4l2convert pipeline): every "gst" pin ---
-mapfile -t gargs < <(awk '$1 == "gst" { print $4 }' "$pins")
+mapfile -t gargs < <(pins_of gst)
 if [ ${#gargs[@]} -gt 0 ]; then
 	download "${gargs[@]}"
 	gstamp=$(printf '%s\n' "${gargs[@]}" | while read -r p; do basename "$(debfile "$p")"; done | sha1sum | cut -c1-12)
@@ -156,11 +160,12 @@ for series in "$@"; do
 		echo "fetch: $ZT_KBUILD $ZT_PKGVER (amd64) is not installed (have '${have:-none}'): run 'make setup' as root" >&2
 		exit 1
 	fi
-	download "$ZT_IMAGE:armhf" "$ZT_HEADERS:armhf" "$ZT_COMMON:all"
+	kpins=("$ZT_SUITE/$ZT_IMAGE:armhf" "$ZT_SUITE/$ZT_HEADERS:armhf" "$ZT_SUITE/$ZT_COMMON:all")
+	download "${kpins[@]}"
 	d=$out/$series
 	if [ "$(cat "$d/stamp" 2>/dev/null)" != "$ZT_PKGVER" ]; then
 		rm -rf "$d"
-		unpack "$d/root" "$ZT_IMAGE:armhf" "$ZT_HEADERS:armhf" "$ZT_COMMON:all"
+		unpack "$d/root" "${kpins[@]}"
 		# The headers' scripts and tools are links into linux-kbuild; point them
 		# at the host's amd64 linux-kbuild of exactly this version.
 		kb=/usr/lib/$ZT_KBUILD

@@ -3,6 +3,7 @@
 # (from tests/vm/pins.txt, the one record of them), as shell assignments:
 #   ZT_KVER=6.12.118+deb12-armmp     (uname -r of the image)
 #   ZT_PKGVER=6.12.118-1~deb12u1     (Debian version of image, headers, kbuild)
+#   ZT_SUITE=bookworm                (the suite they are pinned from)
 #   ZT_IMAGE=linux-image-6.12.118+deb12-armmp
 #   ZT_HEADERS=linux-headers-6.12.118+deb12-armmp
 #   ZT_COMMON=linux-headers-6.12.118+deb12-common
@@ -17,10 +18,10 @@ here=$(cd "$(dirname "$0")" && pwd)
 pins=${ZT_VM_PINS:-$here/pins.txt}
 series=${1:?usage: resolve.sh 6.1|6.12}
 
-field() { # role -> "package version" of kernel-$series
-	awk -v g="kernel-$series" -v r="$1" '$1 == g && $2 == r { print $4, $5 }' "$pins"
+field() { # role -> "package version suite" of kernel-$series
+	awk -v g="kernel-$series" -v r="$1" '$1 == g && $2 == r { print $4, $5, $3 }' "$pins"
 }
-read -r image ver < <(field image) || true
+read -r image ver suite < <(field image) || true
 read -r headers _ < <(field headers) || true
 read -r common _ < <(field common) || true
 read -r kbuild _ < <(field kbuild) || true
@@ -32,6 +33,7 @@ fi
 cat <<EOT
 ZT_KVER=${image#linux-image-}
 ZT_PKGVER=$ver
+ZT_SUITE=$suite
 ZT_IMAGE=$image
 ZT_HEADERS=$headers
 ZT_COMMON=$common

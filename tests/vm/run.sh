@@ -129,13 +129,13 @@ build_initramfs() { # series -> $d/initrd.gz
 	local u=$vm/userland/root
 	# Debian 13's packages are merged-/usr: /usr/bin/busybox, the loader at
 	# /usr/lib/ld-linux-armhf.so.3 (reached through /lib, its ELF interpreter path)
-	cp "$u/usr/bin/busybox" "$ir/bin/busybox"
+	cp "$u/usr/bin/busybox" "$ir/bin/busybox" || return 1
 	ln -s busybox "$ir/bin/sh"
 	mkdir -p "$ir/usr/lib"
-	cp -a "$u/usr/lib/." "$ir/usr/lib/"
-	cp -a "$ir/usr/lib/ld-linux-armhf.so.3" "$ir/lib/"
+	cp -a "$u/usr/lib/." "$ir/usr/lib/" || return 1
+	cp -a "$ir/usr/lib/ld-linux-armhf.so.3" "$ir/lib/" || return 1
 	ln -s ../usr/lib/arm-linux-gnueabihf "$ir/lib/arm-linux-gnueabihf"
-	cp "$u/usr/bin/v4l2-ctl" "$u/usr/bin/v4l2-compliance" "$ir/usr/bin/"
+	cp "$u/usr/bin/v4l2-ctl" "$u/usr/bin/v4l2-compliance" "$ir/usr/bin/" || return 1
 	# GStreamer (the guest's v4l2convert pipeline): gst-launch-1.0, the three
 	# plugins it uses (GST_PLUGIN_SYSTEM_PATH=/usr/lib/gstreamer-1.0 in the
 	# guest) and the pinned packages' libraries
@@ -184,6 +184,7 @@ build_initramfs() { # series -> $d/initrd.gz
 		find "$arm" -name 'lib*.so*' \( -type f -o -type l \) -exec cp -a {} "$ir/opt/zt/lib/" \;
 		copy_needed "$ir"
 	fi
+	python3 "$here/check-closure.py" "$ir" || return 1
 	(cd "$ir" && find . | cpio -o -H newc --quiet | gzip -1) >"$d/initrd.gz"
 }
 
