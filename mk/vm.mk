@@ -2,7 +2,7 @@
 # qemu-system-arm with the driver's hardware model and runs v4l2-compliance,
 # a v4l2-ctl pipeline compared with the CPU backend, stress and fault tests.
 #
-#   make vm-test                 both kernels
+#   make vm-test                 both kernels, side by side (one verdict line each)
 #   make vm-test KERNELS=6.12    one kernel
 # It needs the host build (build/bin/zynqtag-planes) and, for the guest
 # hooks of tests/vm/guest.d/, the armhf build (make armhf) and node-mavlink
@@ -12,8 +12,10 @@
 vm-test: kernel build armhf track-npm
 	tests/vm/run.sh $(KERNELS)
 
-# One kernel per make test step, so each has its own verdict in the summary.
+# one kernel alone
 vm-test-%:
 	@$(MAKE) --no-print-directory vm-test KERNELS=$*
 
-TEST_STEPS += $(addprefix vm-test-,$(KERNELS))
+# one make test step for both kernels: they run side by side, and make
+# test's summary shows each kernel's verdict line
+TEST_STEPS += vm-test

@@ -206,10 +206,11 @@ for h in "$here"/guest.d/*.host; do
 		die "$h prepare failed: $(tail -n 3 "$vm/hostdata/$n.log")"
 done
 
-summary=()
-fail=0
-for k in "$@"; do
-	d=$vm/$k
+# One kernel's run, start to verdict: its output on stdout, its summary line
+# in $vm/<series>/summary (absent if the run died).
+run_kernel() { # series
+	local k=$1
+	local d=$vm/$k
 	. "$d/env.sh"
 	t0=$(date +%s)
 	ko=$top/build/kernel/$k/zynqtag.ko
@@ -329,8 +330,35 @@ for k in "$@"; do
 	comp=$(sed -n 's/^Total for .*: \([0-9]*\), Succeeded: \([0-9]*\), Failed: \([0-9]*\), Warnings: \([0-9]*\)/\1 tests, \3 failed, \4 warnings/p' "$d/results/compliance.total" 2>/dev/null)
 	compv=$(sed -n 's/^v4l2-compliance \([0-9.]*\).*/\1/p' "$d/results/compliance.log" 2>/dev/null | head -n 1)
 	t=$(($(date +%s) - t0))
-	if [ "$nf" -eq 0 ] && [ "$np" -gt 0 ]; then verdict=PASS; else verdict=FAIL; fail=1; fi
-	summary+=("vm-test $k ($ZT_KVER): $verdict, $np passed, $nf failed; v4l2-compliance ${compv:-?} -s -e vivid: ${comp:-none}; ${t}s")
+	if [ "$nf" -eq 0 ] && [ "$np" -gt 0 ]; then verdict=PASS; else verdict=FAIL; fi
+	echo "vm-test $k ($ZT_KVER): $verdict, $np passed, $nf failed; v4l2-compliance ${compv:-?} -s -e vivid: ${comp:-none}; ${t}s" >"$d/summary"
+}
+
+# The kernels run side by side (ZT_VM_PARALLEL=0: one after the other): a
+# guest keeps about one host core busy (its test programs run one at a
+# time), so two guests on two cores take the time of one. Each run's output
+# is printed whole, in the order of the arguments.
+fail=0
+if [ "${ZT_VM_PARALLEL:-1}" = 1 ] && [ $# -gt 1 ]; then
+	for k in "$@"; do
+		rm -f "$vm/$k/summary"
+		echo "vm-test $k: started (output: build/vm/$k/run.log)"
+		run_kernel "$k" >"$vm/$k/run.log" 2>&1 &
+	done
+	wait
+	for k in "$@"; do cat "$vm/$k/run.log"; done
+else
+	for k in "$@"; do
+		rm -f "$vm/$k/summary"
+		run_kernel "$k"
+	done
+fi
+for k in "$@"; do
+	if [ -s "$vm/$k/summary" ]; then
+		cat "$vm/$k/summary"
+	else
+		echo "vm-test $k: FAIL, the run stopped before its verdict"
+	fi
+	grep -q '^vm-test [^ ]* ([^)]*): PASS' "$vm/$k/summary" 2>/dev/null || fail=1
 done
-printf '%s\n' "${summary[@]}"
 exit $fail
