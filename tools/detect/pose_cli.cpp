@@ -268,13 +268,16 @@ std::string PoseCli::text(const Detection& d, int width, int height) const {
     if (!pose_of(d, width, height, p, why))
         return "    pose: none (" + why + ")\n";
     const CameraInTag c = camera_in_tag(p.best.pose);
+    // the other solution's error with the same precision as the best one's
+    char alt[32] = "none";
+    if (p.alt.valid)
+        std::snprintf(alt, sizeof alt, "%.3f px", p.alt.error);
     char b[256];
     std::snprintf(b, sizeof b,
                   "    pose: t = (%.4f, %.4f, %.4f) m, error %.3f px, alt error %s; camera pitch "
                   "%.2f roll %.2f yaw %.2f deg\n",
-                  p.best.pose.t[0], p.best.pose.t[1], p.best.pose.t[2], p.best.error,
-                  p.alt.valid ? tools::format_number(p.alt.error).c_str() : "none", c.pitch_deg,
-                  c.roll_deg, c.yaw_deg);
+                  p.best.pose.t[0], p.best.pose.t[1], p.best.pose.t[2], p.best.error, alt,
+                  c.pitch_deg, c.roll_deg, c.yaw_deg);
     return b;
 }
 
