@@ -83,15 +83,16 @@ if insmod "$ZT_MODULE" 2>/tmp/zt-insmod.err; then
 else
 	fail insmod "$(cat /tmp/zt-insmod.err)"
 fi
-# The node may come back under another number: let the library find it.
-i=0
+# The node may come back under another number: let the library find it
+# (within 5 s, or 5 s times the slow factor the bench exports: the debug kernel).
+i=0 tries=$((5 * ${ZT_SLOW:-1}))
 until ZT_VIDEO= "$bin" sync >/tmp/zt-sync.log 2>&1; do
 	i=$((i + 1))
-	[ $i -lt 5 ] || break
+	[ $i -lt $tries ] || break
 	sleep 1
 done
 cat /tmp/zt-sync.log
-[ $i -lt 5 ] && pass bitexact_after_reload || fail bitexact_after_reload
+[ $i -lt $tries ] && pass bitexact_after_reload || fail bitexact_after_reload
 
 echo "accel hook: rc=$rc, $(($(date +%s) - t0)) s"
 exit $rc

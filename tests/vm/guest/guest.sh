@@ -338,7 +338,7 @@ for h in /zt/guest.d/*.sh; do
 	[ -e "$h" ] || continue
 	n=$(basename "$h" .sh)
 	s0=$(date +%s)
-	timeout $((180 * SLOW)) sh "$h" >$OUT/hook-$n.log 2>&1
+	ZT_SLOW=$SLOW timeout $((180 * SLOW)) sh "$h" >$OUT/hook-$n.log 2>&1
 	rc=$?
 	d=$(($(date +%s) - s0))
 	if [ $rc -eq 0 ]; then
