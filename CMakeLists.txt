@@ -68,6 +68,11 @@ add_subdirectory(lib)
 if(ZT_TOOLS)
   add_subdirectory(tools)
 endif()
+# The Python module (pybind11), host builds only: Debian's armhf Python is
+# not in the cross sysroot.
+if(NOT ZT_CROSS_ARMHF)
+  add_subdirectory(python)
+endif()
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

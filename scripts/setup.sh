@@ -45,6 +45,9 @@ TEST_PACKAGES=(
   tcl
   # the HLS cycle model and the pixel constants' derivation (tests/planes)
   python3
+  # the Python module (python/, pybind11) and its tests (tests/python): numpy,
+  # and Debian's own binding of libapriltag as the yardstick on real frames
+  pybind11-dev python3-dev python3-numpy python3-apriltag
   # the A9 cost model: QEMU's TCG plugins built from Debian's qemu source package
   # (apt-get source needs dpkg-dev; the example plugins use glib)
   dpkg-dev libglib2.0-dev

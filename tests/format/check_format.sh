@@ -4,7 +4,8 @@
 set -eu
 cf=$1
 files=$(git ls-files 'lib/*.cpp' 'lib/*.hpp' 'lib/*.h' 'tools/*.cpp' 'tools/*.hpp' \
-        'tests/*.cpp' 'tests/*.hpp' 'hls/*.cpp' 'hls/*.hpp' 2>/dev/null)
+        'tests/*.cpp' 'tests/*.hpp' 'hls/*.cpp' 'hls/*.hpp' \
+        'python/*.cpp' 'python/*.hpp' 2>/dev/null)
 [ -n "$files" ] || { echo "check_format: no files found (not a git checkout?)" >&2; exit 1; }
 bad=0 n=0
 for f in $files; do
