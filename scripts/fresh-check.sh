@@ -71,6 +71,14 @@ if [ -s "$srcs" ]; then
 	cp "$srcs" "$root/etc/apt/sources.list.d/debian.sources"
 fi
 cp -L /etc/resolv.conf "$root/etc/resolv.conf"
+# and its network's trust: the local certificate authorities this machine adds
+# (a proxy's, a company's) are what a new machine on the same network has too;
+# ca-certificates, when make's set-up installs it, takes them into the
+# system bundle that npm and Node read
+if compgen -G "/usr/local/share/ca-certificates/*.crt" >/dev/null; then
+	mkdir -p "$root/usr/local/share/ca-certificates"
+	cp /usr/local/share/ca-certificates/*.crt "$root/usr/local/share/ca-certificates/"
+fi
 bind /proc /proc
 bind /sys /sys
 bind /dev /dev

@@ -53,9 +53,10 @@ TEST_PACKAGES=(
   dpkg-dev libglib2.0-dev
   # device tree: dtc and dt-schema (dt-doc-validate, dt-validate)
   device-tree-compiler dt-schema python3-yaml
-  # zynqtag-track's tests: node-mavlink (npm, under Debian's nodejs) and socat
-  # (the serial pseudo-terminal pair)
-  nodejs socat
+  # zynqtag-track's tests: node-mavlink (npm, under Debian's nodejs, from the
+  # registry over TLS: the system's certificate authorities) and socat (the
+  # serial pseudo-terminal pair)
+  nodejs ca-certificates socat
 )
 case "$profile" in
 demo) PACKAGES=("${DEMO_PACKAGES[@]}") ;;
