@@ -13,6 +13,7 @@ import re
 import shutil
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 
 SYSROOT = "/usr/arm-linux-gnueabihf"
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -464,17 +465,22 @@ def cmd_run(args):
     out = args.out
     os.makedirs(out, exist_ok=True)
     calib = None
-    if args.calibration and os.path.exists(args.calibration):
+    if args.calibration:
+        if not os.path.exists(args.calibration):
+            raise SystemExit(f"a9 model: no calibration {args.calibration} (make a9-calibrate)")
         with open(args.calibration) as f:
             calib = json.load(f)
         CPI["alu"] = CPI["it"] = calib["fitted"]["alu_cpi"]
     frames = prepare_frames(args.build, os.path.join(out, "frames"), args.set == "full")
     nframes = sum(len(v) for v in frames.values())
-    configs = {}
-    for mode in ("cpu", "fpga"):
-        for th in (1, 2):
-            configs[(mode, th)] = run_config(args, frames, mode, th, out)
-        configs[(mode, "2s")] = run_config(args, frames, mode, 1, out, streams=2)
+    # The six configurations are independent qemu-arm processes, each on one
+    # host core (but the 2-thread ones): as many at a time as there are cores.
+    plan = {(mode, th): (mode, th, 1) for mode in ("cpu", "fpga") for th in (1, 2)}
+    plan.update({(mode, "2s"): (mode, 1, 2) for mode in ("cpu", "fpga")})
+    with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+        futures = {k: pool.submit(run_config, args, frames, m, th, out, streams=st)
+                   for k, (m, th, st) in plan.items()}
+        configs = {k: f.result() for k, f in futures.items()}
     # lines of the planes (and the camera frame) the driver invalidates per frame
     plane_lines = (640 * 2 * 480 * 2 + 640 * 480) // 32
     inval_fpga = {fr["name"]: plane_lines for fr in configs[("fpga", 1)]}
@@ -754,6 +760,12 @@ def cmd_calibrate(args):
             f"{k} model {v['model_mips']:.0f} MIPS, published {v['published_mips']:.0f} "
             f"({v['error_pct']:+.1f} %)" for k, v in res.items()))
     print(f"calibration error (compression, held out): {calib['error_pct']:+.1f} %")
+    if args.recorded and os.path.exists(args.recorded):
+        with open(args.recorded) as f:
+            rec = json.load(f)
+        print(f"recorded ({args.recorded}, what make a9-model uses): ALU CPI "
+              f"{rec['fitted']['alu_cpi']:.3f}, calibration error {rec['error_pct']:+.1f} %; "
+              "make a9-calibration-update records this run instead")
 
 
 def main():
@@ -772,6 +784,7 @@ def main():
     c.add_argument("--build", default="build")
     c.add_argument("--plugins", default=None)
     c.add_argument("--out", default=None)
+    c.add_argument("--recorded", default=None, help="the recorded calibration, printed beside this run's")
     a = ap.parse_args()
     if a.cmd == "run":
         a.plugins = a.plugins or os.path.join(a.build, "a9", "plugins")
