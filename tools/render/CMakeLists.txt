@@ -20,7 +20,7 @@ target_include_directories(zt_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${OpenCV
 target_link_libraries(zt_render PUBLIC zynqtag zt_apriltag
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs zt_warnings)
 add_executable(zynqtag-render main.cpp)
-target_link_libraries(zynqtag-render PRIVATE zt_render zt_warnings)
+target_link_libraries(zynqtag-render PRIVATE zt_render zt_cli zt_warnings)
 
 add_library(zt_apriltag_ref STATIC apriltag_ref.cpp)
 target_link_libraries(zt_apriltag_ref PUBLIC zt_render PRIVATE opencv_core opencv_imgproc
