@@ -151,17 +151,13 @@ int main(int argc, char** argv) {
             ->check(zt::tools::range(0, 1e6, true));
         if (mode.options)
             mode.options(*sub);
-        else
-            sub->allow_extras();
         by_app[sub] = &mode;
     }
     app->footer("\nExit status: 0 ok, 1 a run failed or a target was not met, 2 usage.\n");
     return zt::tools::run(*app, argc, argv, [&] {
         for (auto& [sub, mode] : by_app)
-            if (sub->parsed()) {
-                args.rest = sub->remaining();
+            if (sub->parsed())
                 return mode->fn(args);
-            }
         return 2;
     });
 }

@@ -18,15 +18,14 @@ class App;
 namespace zt::bench {
 
 struct Args {
-    std::vector<std::string> rest;  // mode arguments after the mode name
-    bool json = false;              // --json: print one JSON object
-    int rounds = 0;                 // --rounds N (0: the mode's default)
+    bool json = false;  // --json: print one JSON object
+    int rounds = 0;     // --rounds N (0: the mode's default)
 };
 
 using ModeFn = int (*)(const Args&);
 // Declares a mode's own options on its CLI11 app (tools/common/cli.hpp), bound
-// to the mode's variables; --help lists them. A mode without one gets its
-// arguments in Args::rest.
+// to the mode's variables; --help lists them. A mode without one takes no
+// arguments but --json and --rounds.
 using OptionsFn = void (*)(CLI::App&);
 
 struct Registrar {

@@ -6,6 +6,7 @@
 // decision margin among them (a min_margin above it gives none on this set),
 // and libapriltag's false detections at quad_decimate 1 with its defaults.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -16,67 +17,47 @@
 
 #include "apriltag_ref.hpp"
 #include "bench.hpp"
+#include "cli.hpp"
 #include "image_sets.hpp"
 
 namespace {
 
-const char* kHelp =
-    "usage: zynqtag-bench negatives [options] [FAMILY...]\n"
-    "False detections of zynqtag and apriltag 3 (quad_decimate 1, its defaults) per\n"
-    "family on photos and textures with no tag (default: every family).\n"
-    "Options:\n"
-    "  --dir DIR              the negative set (default: the build's negatives/, made by\n"
-    "                         tests/detect/fetch_negatives.sh DIR)\n"
-    "  --min-margin M         zynqtag's min_margin (default: the detector's)\n"
-    "  --max-false-accept P   zynqtag's max_false_accept (default: the detector's)\n"
-    "  --max-hamming N        zynqtag's max_hamming (default: the detector's)\n"
-    "  --no-apriltag          zynqtag only\n"
-    "  --list                 print every false detection\n"
-    "  --json                 one JSON object instead of the table\n"
-    "Exit status: 0 if zynqtag makes no false detection, 1 if it does, 2 for bad arguments.\n";
+// The mode's options (bound by options(), read by run_negatives()).
+std::string g_dir;
+std::vector<std::string> g_fams;
+double g_min_margin = zt::DetectorParams{}.min_margin;
+double g_max_false_accept = zt::DetectorParams{}.max_false_accept;
+int g_max_hamming = zt::DetectorParams{}.max_hamming;
+bool g_list = false, g_no_apriltag = false;
 
-double number(const std::string& opt, const std::string& v) {
-    char* end = nullptr;
-    const double x = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end)
-        throw zt::InvalidArgument(opt + " '" + v + "': not a number");
-    return x;
+void options(CLI::App& app) {
+    g_dir = zt::sets::default_negatives_dir();
+    app.add_option("FAMILY", g_fams, "families to run (default: every family)")
+        ->check(zt::tools::one_of(zt::family_names()));
+    app.add_option("--dir", g_dir, "the negative set (made by tests/detect/fetch_negatives.sh DIR)")
+        ->type_name("DIR");
+    app.add_option("--min-margin", g_min_margin, "zynqtag's min_margin")
+        ->type_name("M")
+        ->check(zt::tools::range(0, 1e6));
+    app.add_option("--max-false-accept", g_max_false_accept, "zynqtag's max_false_accept")
+        ->type_name("P")
+        ->check(zt::tools::range(0, 1));
+    app.add_option("--max-hamming", g_max_hamming, "zynqtag's max_hamming")
+        ->type_name("N")
+        ->check(zt::tools::range(0, 3, true));
+    app.add_flag("--no-apriltag", g_no_apriltag, "zynqtag only");
+    app.add_flag("--list", g_list, "print every false detection");
+    app.footer("\nExit status: 0 if zynqtag makes no false detection, 1 if it does, 2 usage.\n");
 }
 
-int run_negatives(const zt::bench::Args& args) {
-    std::string dir = zt::sets::default_negatives_dir();
-    std::vector<std::string> fams;
+int run(const zt::bench::Args& args) {
+    const std::string& dir = g_dir;
+    std::vector<std::string> fams = g_fams;
     zt::DetectorParams p;
-    bool list = false, with_at = true;
-    for (std::size_t i = 0; i < args.rest.size(); ++i) {
-        const std::string& a = args.rest[i];
-        auto val = [&]() -> std::string {
-            if (i + 1 >= args.rest.size())
-                throw zt::InvalidArgument(a + " needs a value");
-            return args.rest[++i];
-        };
-        if (a == "-h" || a == "--help") {
-            std::fputs(kHelp, stdout);
-            return 0;
-        } else if (a == "--dir") {
-            dir = val();
-        } else if (a == "--min-margin") {
-            p.min_margin = number(a, val());
-        } else if (a == "--max-false-accept") {
-            p.max_false_accept = number(a, val());
-        } else if (a == "--max-hamming") {
-            p.max_hamming = static_cast<int>(number(a, val()));
-        } else if (a == "--no-apriltag") {
-            with_at = false;
-        } else if (a == "--list") {
-            list = true;
-        } else if (!a.empty() && a[0] == '-') {
-            throw zt::InvalidArgument("unknown option '" + a + "' (see --help)");
-        } else {
-            zt::apriltag_family_of(a);  // throws for an unknown family
-            fams.push_back(a);
-        }
-    }
+    p.min_margin = g_min_margin;
+    p.max_false_accept = g_max_false_accept;
+    p.max_hamming = g_max_hamming;
+    const bool list = g_list, with_at = !g_no_apriltag;
     if (fams.empty())
         fams = zt::family_names();
     const zt::sets::ImageSet set = zt::sets::load_negatives(dir);
@@ -86,12 +67,11 @@ int run_negatives(const zt::bench::Args& args) {
 
     zt::bench::Report rep("negatives");
     rep.info("set", set.what + " (" + dir + ")");
-    char b[64];
-    std::snprintf(b, sizeof b, "%.1f", mpix);
-    rep.info("megapixels", b);
-    std::snprintf(b, sizeof b, "min_margin %.1f, max_false_accept %g, max_hamming %d", p.min_margin,
-                  p.max_false_accept, p.max_hamming);
-    rep.info("zynqtag", b);
+    rep.info("megapixels", std::round(mpix * 10) / 10);
+    using zt::tools::format_number;
+    rep.info("zynqtag", "min_margin " + format_number(p.min_margin) + ", max_false_accept " +
+                            format_number(p.max_false_accept) + ", max_hamming " +
+                            std::to_string(p.max_hamming));
     rep.info("apriltag 3",
              with_at ? "quad_decimate 1, 2 corrected bits (1 for > 4000 codes)" : "not run");
     if (!args.json)
@@ -149,15 +129,7 @@ int run_negatives(const zt::bench::Args& args) {
     return total == 0 ? 0 : 1;
 }
 
-int run(const zt::bench::Args& args) {
-    try {
-        return run_negatives(args);
-    } catch (const zt::InvalidArgument& e) {
-        std::fprintf(stderr, "zynqtag-bench negatives: %s\n", e.what());
-        return 2;
-    }
-}
-
 }  // namespace
 
-ZT_BENCH_MODE("negatives", "false detections per family on photos and textures with no tag", run);
+ZT_BENCH_MODE_OPTIONS("negatives", "false detections per family on photos and textures with no tag",
+                      run, options);

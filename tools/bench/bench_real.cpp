@@ -229,16 +229,17 @@ int run_real(const zt::bench::Args& args) {
     }
     const int rounds = no_timing ? 0 : args.rounds > 0 ? args.rounds : 5;
     std::vector<SetResult> results;
+    zt::tools::Progress progress("zynqtag-bench real");
     for (const std::string& n : names) {
         const bool builtin = std::find(real.begin(), real.end(), n) != real.end() ||
                              std::find(rendered.begin(), rendered.end(), n) != rendered.end();
         const ImageSet set =
             builtin ? zt::sets::load_set(n, real_dir) : zt::sets::load_files(n, family, ids);
         results.push_back(measure(set, rounds, list));
-        if (!args.json)
-            std::fprintf(stderr, "  %s done\n", n.c_str());
+        progress.update(static_cast<long>(results.size()), static_cast<long>(names.size()));
     }
 
+    progress.done();
     zt::bench::Report rep("real");
     rep.info("threads", "1 (zynqtag threads=1, apriltag 3 nthreads=1, its defaults otherwise)");
     rep.info("rounds", rounds);
