@@ -282,7 +282,7 @@ function fromCapture(file) {
     lat.sort((a, b) => a - b);
     const stats = fs.readFileSync(jsonOut, 'utf8').trim().split('\n').map((l) => JSON.parse(l)).filter((o) => o.stats && o.stats.final)[0];
     if (lat.length) console.log(`latency capture->received (ms): min ${lat[0].toFixed(1)}, median ${lat[lat.length >> 1].toFixed(1)}, max ${lat[lat.length - 1].toFixed(1)} over ${lat.length} LANDING_TARGET`);
-    if (stats) console.log(`zynqtag-track: ${stats.stats.processed} frames in ${stats.stats.seconds.toFixed(1)} s, ${stats.stats.fps.toFixed(2)} fps, dropped ${stats.stats.dropped}; backend ${stats.stats.backend}; capture_send mean ${stats.stats.latency_ms.capture_send.mean.toFixed(1)} ms`);
+    if (stats) console.log(`zynqtag-track: ${stats.stats.processed} frames in ${stats.stats.seconds.toFixed(1)} s, ${stats.stats.fps.toFixed(2)} fps, dropped ${stats.stats.dropped}; backend ${stats.stats.backend.kind}; capture_send mean ${stats.stats.latency_ms.capture_send.mean.toFixed(1)} ms`);
   }
   console.log(`${passed} passed, ${failed} failed`);
   process.exit(failed ? 1 : 0);

@@ -250,6 +250,16 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
     }
 }
 
+void check_calibration_size(const CameraModel& cam, const std::string& source, int width,
+                            int height) {
+    if (cam.width <= 0 || cam.height <= 0 || (cam.width == width && cam.height == height))
+        return;
+    throw IoError(std::to_string(width) + "x" + std::to_string(height) +
+                  " frame, but the calibration (" + source + ") is for " +
+                  std::to_string(cam.width) + "x" + std::to_string(cam.height) +
+                  " images (calibrate at this size, or give the frame size it was made for)");
+}
+
 Progress::Progress(std::string label)
     : label_(std::move(label)), on_(!quiet() && ::isatty(STDERR_FILENO)) {}
 

@@ -13,6 +13,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <zynqtag/camera.hpp>
+
 #include <cstdio>
 #include <functional>
 #include <memory>
@@ -61,6 +63,12 @@ CLI::App* add_mode(CLI::App& app, const std::string& name, const std::string& de
 // gives 2; an exception out of `body` prints "PROG: what" and gives 1
 // (UsageError out of body: 2).
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
+
+// A calibration states the image size it was made for; its numbers are wrong
+// for any other (docs/cli.md). Throws zt::IoError naming `source` (the file,
+// or --camera) when `cam` has a size and the frame is not of it.
+void check_calibration_size(const CameraModel& cam, const std::string& source, int width,
+                            int height);
 
 // A progress line on stderr ("clip.avi: [####    ] 42% 17/40"), written only when
 // stderr is a terminal and --quiet is off; cleared by done().

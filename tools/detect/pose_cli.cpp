@@ -170,15 +170,9 @@ double PoseCli::size_for(const Detection& d) const {
 }
 
 void PoseCli::check_frame(int width, int height) const {
-    if (!have_camera_ || cam_.width <= 0 || cam_.height <= 0)
-        return;
-    if (cam_.width == width && cam_.height == height)
-        return;
-    const std::string file = calib_path_.empty() ? "--camera" : calib_path_;
-    throw IoError(std::to_string(width) + "x" + std::to_string(height) +
-                  " frame, but the calibration (" + file + ") is for " +
-                  std::to_string(cam_.width) + "x" + std::to_string(cam_.height) +
-                  " images (calibrate at this size, or give the frame size it was made for)");
+    if (have_camera_)
+        tools::check_calibration_size(cam_, calib_path_.empty() ? "--camera" : calib_path_, width,
+                                      height);
 }
 
 CameraModel PoseCli::camera_for(int width, int height) const {

@@ -29,6 +29,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.hpp"
+#include "output.hpp"
 
 #include <zynqtag/accel.hpp>
 #include <zynqtag/camera.hpp>
@@ -278,6 +279,7 @@ class Tracker {
     FILE* json_ = nullptr;
     bool json_close_ = false;
     std::string backend_desc_;
+    std::string backend_json_;  // {"kind": ..., "device": ..., "reason": ...}, made per open
 
     // per frame, reused: kMaxDetections observations kept in place (their
     // family strings assigned, never re-made), the first nd of a frame used
@@ -318,7 +320,8 @@ void Tracker::setup() {
     else
         cam_ = read_opencv_calibration(o_.calib);
     if (!o_.bundle.empty()) {
-        bundle_ = read_bundle(o_.bundle);
+        // an apriltag_ros tags.yaml names no family: its tags are of the first --family
+        bundle_ = read_bundle(o_.bundle, "", o_.families.empty() ? "tag36h11" : o_.families[0]);
         have_bundle_ = true;
         for (const BundleTag& t : bundle_.tags) {
             const double r = std::sqrt(t.pose.t[0] * t.pose.t[0] + t.pose.t[1] * t.pose.t[1] +
@@ -362,6 +365,8 @@ void Tracker::setup() {
     scfg_.timeout_ms = o_.timeout_ms;
     src_ = open_source(scfg_);
     info("zynqtag-track: source %s\n", src_->description());
+    zt::tools::check_calibration_size(cam_, o_.calib.empty() ? "--camera" : o_.calib, src_->width(),
+                                      src_->height());
 }
 
 void Tracker::open_accel() {
@@ -386,6 +391,10 @@ void Tracker::open_accel() {
     c.timeout_ms = o_.timeout_ms;
     acc_ = Accelerator::open(c);
     backend_desc_ = acc_->description();
+    const zt::tools::Json bj = zt::tools::backend_json(
+        acc_->kind() == BackendKind::V4l2 ? "v4l2" : "cpu", acc_->device(), acc_->reason());
+    backend_json_ = "{\"kind\": " + bj["kind"].dump() + ", \"device\": " + bj["device"].dump() +
+                    ", \"reason\": " + bj["reason"].dump() + "}";
     info("zynqtag-track: planes on %s\n", backend_desc_);
 }
 
@@ -600,11 +609,11 @@ void Tracker::finish(Pending& p) {
     if (json_) {
         FILE* j = json_;
         const DetectorStats& s = det_->stats();
-        std::fputs("{\"image\": ", j);
+        std::fprintf(j, "{\"schema\": %d, \"image\": ", zt::tools::kJsonSchema);
         jstr(j, o_.source.c_str());
         std::fprintf(j, ", \"frame\": %lld, \"width\": %d, \"height\": %d, \"backend\": ",
                      static_cast<long long>(f.index), f.gray.width, f.gray.height);
-        jstr(j, backend_desc_.c_str());
+        std::fputs(backend_json_.c_str(), j);
         std::fputs(", \"timing_ms\": {", j);
         for (int k = 0; k < DetectorStats::kStages; k++)
             std::fprintf(j, "\"%s\": %.3f, ", DetectorStats::kStageNames[k], s.stage_ms[k]);
@@ -732,13 +741,14 @@ void Tracker::report(bool final_report) {
     if (json_) {
         std::fprintf(
             json_,
-            "{\"stats\": {\"final\": %s, \"seconds\": %.3f, \"frames_in\": %llu, "
+            "{\"schema\": %d, \"stats\": {\"final\": %s, \"seconds\": %.3f, \"frames_in\": %llu, "
             "\"processed\": %llu, \"dropped\": %llu, \"with_target\": %llu, \"fps\": %.3f, "
             "\"backend\": ",
-            final_report ? "true" : "false", secs, static_cast<unsigned long long>(in),
-            static_cast<unsigned long long>(proc), static_cast<unsigned long long>(drop),
-            static_cast<unsigned long long>(tgt), secs > 0 ? proc / secs : 0.0);
-        jstr(json_, backend_desc_.c_str());
+            zt::tools::kJsonSchema, final_report ? "true" : "false", secs,
+            static_cast<unsigned long long>(in), static_cast<unsigned long long>(proc),
+            static_cast<unsigned long long>(drop), static_cast<unsigned long long>(tgt),
+            secs > 0 ? proc / secs : 0.0);
+        std::fputs(backend_json_.c_str(), json_);
         std::fputs(", \"latency_ms\": {", json_);
         for (int k = 0; k < kStages; ++k) {
             const Stage& s = w.stage[k];
@@ -881,7 +891,9 @@ void define(CLI::App& app, Options& o) {
         ->check(zt::tools::range(2, 32, true));
     app.add_option("--camera", o.camera, "intrinsics fx,fy,cx,cy[,k1,k2,p1,p2[,k3]] (OpenCV's)")
         ->check(check("INTRINSICS", [](const std::string& v) { CameraModel::parse(v); }));
-    app.add_option("--calib", o.calib, "OpenCV calibration YAML/XML")
+    app.add_option("--calib", o.calib,
+                   "calibration: OpenCV YAML/XML or ROS camera_info YAML (plumb_bob or "
+                   "equidistant), for the frame size of --source")
         ->check(CLI::ExistingFile)
         ->excludes("--camera");
     app.add_option("--tag-size", o.tag_sizes, "tag size in metres; ID=M or FAMILY:ID=M for one id")
@@ -889,7 +901,9 @@ void define(CLI::App& app, Options& o) {
             Sizes s;
             parse_size(v, s);
         }));
-    app.add_option("--bundle", o.bundle, "tag bundle layout (FAMILY ID SIZE X Y Z [RX RY RZ])")
+    app.add_option("--bundle", o.bundle,
+                   "tag bundle layout (FAMILY ID SIZE X Y Z [RX RY RZ]), or an apriltag_ros "
+                   "tags.yaml with one bundle (its tags are of the first --family)")
         ->check(CLI::ExistingFile);
     app.add_option("--family", o.families, "tag family, repeatable (default tag36h11)")
         ->check(check("FAMILY", [](const std::string& v) {

@@ -103,7 +103,7 @@ wait $RECV
 cat $out/track.log $out/recv.log
 [ $trc = 0 ] && pass track_runs "$(($(date +%s) - t0)) s" || fail track_runs "rc $trc"
 grep -q "planes on v4l2 $ZT_VIDEO" $out/track.log && pass track_on_zynqtag || fail track_on_zynqtag "$(grep 'planes on' $out/track.log)"
-grep '"final": true' $out/track.jsonl | grep -q '"backend": "v4l2' && pass track_stays_on_zynqtag ||
+grep '"final": true' $out/track.jsonl | grep -q '"backend": {"kind": "v4l2"' && pass track_stays_on_zynqtag ||
 	fail track_stays_on_zynqtag "$(grep -E 'accelerator|falling back' $out/track.log | head -n 2)"
 grep -q '"landing_target": {' $out/track.jsonl && pass track_sees_tags || fail track_sees_tags
 [ -s $out/udp.bin ] && pass udp_received "$(wc -c <$out/udp.bin) bytes" || fail udp_received
@@ -128,7 +128,7 @@ cat $out/faults.log
 grep -q "falling back to the CPU" $out/faults.log && pass fpga_gone_fallback || fail fpga_gone_fallback
 grep -q "camera failed" $out/faults.log && pass camera_gone_reported || fail camera_gone_reported
 grep -q "camera back" $out/faults.log && pass camera_back || fail camera_back
-n_after=$(grep -c '"backend": "cpu' $out/faults.jsonl)
+n_after=$(grep -c '"backend": {"kind": "cpu"' $out/faults.jsonl)
 [ "$n_after" -gt 0 ] && pass frames_after_fallback "$n_after frames on the CPU" || fail frames_after_fallback
 stop_play
 [ -e $drv/$ZT_PDEV ] || echo "$ZT_PDEV" >$drv/bind
