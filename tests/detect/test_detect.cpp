@@ -4,11 +4,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <string>
 #include <utility>
@@ -627,5 +629,97 @@ TEST(DetectCli, VideoFramesAreDetected) {
         else
             EXPECT_NE(std::string(line).find("100%"), std::string::npos) << "no progress: " << line;
     }
+}
+// One tag in the middle of a 640x480 file, for the program's pictures.
+std::string cli_scene(const std::string& name) {
+    zt_test::SceneOptions o;
+    TagPlacement t;
+    t.id = 7;
+    t.corners = zt_test::place(300, 240, 90, 0.3);
+    const std::string path = ::testing::TempDir() + "/" + name;
+    cv::imwrite(path, zt_test::render({t}, o));
+    return path;
+}
+
+// --draw: the label (magenta) beside the tag, not over its quad, outlined in
+// black, and longer by the distance when a pose exists.
+TEST(DetectCli, DrawLabelBesideTheTagWithItsDistance) {
+    const std::string img = cli_scene("zt_draw_label.png");
+    const std::string dir = ::testing::TempDir() + "/zt_draw_label";
+    // the label's colour, anti-aliased
+    auto magenta = [](const cv::Vec3b& c) { return c[0] > 180 && c[1] < 80 && c[2] > 180; };
+    auto label_pixels = [&](const std::string& pose, cv::Rect& box) {
+        const std::string cmd =
+            std::string(ZT_DETECT_CLI) + " --draw " + dir + " " + pose + " " + img + " > /dev/null";
+        EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+        const cv::Mat im = cv::imread(dir + "/zt_draw_label-tags.png", cv::IMREAD_COLOR);
+        EXPECT_FALSE(im.empty());
+        std::vector<cv::Point> pts;
+        int outlined = 0;
+        for (int y = 0; y < im.rows; ++y)
+            for (int x = 0; x < im.cols; ++x)
+                if (magenta(im.at<cv::Vec3b>(y, x))) {
+                    pts.push_back({x, y});
+                    bool dark = false;  // the outline, within 2 px
+                    for (int dy = -2; dy <= 2; ++dy)
+                        for (int dx = -2; dx <= 2; ++dx) {
+                            const cv::Point q(std::clamp(x + dx, 0, im.cols - 1),
+                                              std::clamp(y + dy, 0, im.rows - 1));
+                            const cv::Vec3b c = im.at<cv::Vec3b>(q);
+                            dark = dark || (c[0] < 60 && c[1] < 60 && c[2] < 60);
+                        }
+                    outlined += dark;
+                }
+        EXPECT_GT(pts.size(), 20u);
+        EXPECT_GT(outlined, static_cast<int>(pts.size()) / 4) << "the label is not outlined";
+        box = pts.empty() ? cv::Rect() : cv::boundingRect(pts);
+        return pts.size();
+    };
+    cv::Rect plain, posed;
+    const std::size_t n_plain = label_pixels("", plain);
+    const std::size_t n_posed = label_pixels("--camera 550,550,319.5,239.5 --tag-size 0.1", posed);
+    // the bounding box of the tag's corners (90 px across, rotated, around (300, 240))
+    const cv::Rect tag(243, 183, 114, 114);
+    EXPECT_EQ((plain & tag).area(), 0) << "label over the tag: " << plain;
+    EXPECT_EQ((posed & tag).area(), 0) << "label over the tag: " << posed;
+    EXPECT_GT(posed.width, plain.width + 20) << "no distance in the label with a pose";
+    EXPECT_GT(n_posed, n_plain);
+}
+
+// --debug: the clusters picture in colour (a colour per cluster), the same
+// bytes on every run.
+TEST(DetectCli, DebugClustersPictureInColour) {
+    const std::string img = cli_scene("zt_debug_clusters.png");
+    std::string bytes[2];
+    for (int run = 0; run < 2; ++run) {
+        const std::string dir = ::testing::TempDir() + "/zt_debug_" + std::to_string(run);
+        const std::string cmd =
+            std::string(ZT_DETECT_CLI) + " --debug " + dir + " " + img + " > /dev/null";
+        ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+        const std::string path = dir + "/zt_debug_clusters-clusters.png";
+        const cv::Mat im = cv::imread(path, cv::IMREAD_UNCHANGED);
+        ASSERT_EQ(im.channels(), 3) << path << " is not in colour";
+        std::vector<cv::Vec3b> colours;
+        for (int y = 0; y < im.rows; ++y)
+            for (int x = 0; x < im.cols; ++x) {
+                const cv::Vec3b c = im.at<cv::Vec3b>(y, x);
+                if (c != cv::Vec3b(0, 0, 0) &&
+                    std::find(colours.begin(), colours.end(), c) == colours.end())
+                    colours.push_back(c);
+            }
+        // the tag's border and its cells are many clusters
+        EXPECT_GE(colours.size(), 8u);
+        const bool hued = std::any_of(colours.begin(), colours.end(), [](const cv::Vec3b& c) {
+            return c[0] != c[1] || c[1] != c[2];
+        });
+        EXPECT_TRUE(hued) << "the clusters are shades of gray";
+        std::FILE* f = std::fopen(path.c_str(), "rb");
+        ASSERT_NE(f, nullptr);
+        char b[4096];
+        for (std::size_t n; (n = std::fread(b, 1, sizeof b, f)) > 0;)
+            bytes[run].append(b, n);
+        std::fclose(f);
+    }
+    EXPECT_EQ(bytes[0], bytes[1]) << "the colours differ between runs";
 }
 #endif

@@ -283,15 +283,34 @@ void draw(const std::string& dir, const std::string& name, const cv::Mat& gray,
         throw zt::IoError(path + ": cannot write the picture");
 }
 
+// The clusters picture in colour: the detector marks each cluster's pixels
+// with a level hashed from its id, and each level gets its own colour here
+// (hue stepped by the golden angle, so near levels are far apart), the same
+// on every run; 0 (no cluster) stays black.
+cv::Mat cluster_colours(const cv::Mat& levels) {
+    cv::Vec3b lut[256];
+    lut[0] = {0, 0, 0};
+    for (int v = 1; v < 256; ++v) {
+        cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar((v * 111) % 180, 160 + (v * 37) % 96, 255)), bgr;
+        cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+        lut[v] = bgr.at<cv::Vec3b>(0, 0);
+    }
+    cv::Mat out(levels.size(), CV_8UC3);
+    for (int y = 0; y < levels.rows; ++y)
+        for (int x = 0; x < levels.cols; ++x)
+            out.at<cv::Vec3b>(y, x) = lut[levels.at<uchar>(y, x)];
+    return out;
+}
+
 void write_debug(const std::string& dir, const std::string& name, const zt::Detector& det) {
-    for (const char* st : {"edges", "clusters", "segments", "quads"}) {
+    for (const std::string st : {"edges", "clusters", "segments", "quads"}) {
         const zt::GrayView v = det.debug_image(st);
         if (v.empty())
             continue;
-        cv::Mat m(v.height, v.width, CV_8UC1, const_cast<uint8_t*>(v.data),
-                  static_cast<size_t>(v.stride));
+        const cv::Mat m(v.height, v.width, CV_8UC1, const_cast<uint8_t*>(v.data),
+                        static_cast<size_t>(v.stride));
         const std::string path = dir + "/" + name + "-" + st + ".png";
-        if (!cv::imwrite(path, m))
+        if (!cv::imwrite(path, st == "clusters" ? cluster_colours(m) : m))
             throw zt::IoError(path + ": cannot write the picture");
     }
 }
@@ -542,7 +561,8 @@ int main(int argc, char** argv) {
                     "3 yellow) and, with a pose, axes and distance to DIR/NAME-tags.png")
         ->type_name("DIR");
     app->add_option("--debug", o.debug_dir,
-                    "write each stage's picture (edges, clusters, segments, quads) to DIR")
+                    "write each stage's picture (edges, clusters in colour, one per cluster, "
+                    "segments, quads) to DIR")
         ->type_name("DIR");
     o.pose.add_options(*app);
     // --family list, as before --list-families existed
