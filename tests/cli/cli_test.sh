@@ -23,7 +23,7 @@ version=$(sed -n 's/^project(zynqtag VERSION \([0-9.]*\).*/\1/p' "$(dirname "$0"
 "$bin/zynqtag-render" -o scene.png --tag tag36h11,5,0.1,0.02,0.01,0.5,10,-20,30 --margin 1 ||
 	fail "zynqtag-render"
 
-for p in zynqtag-detect zynqtag-planes zynqtag-bench; do
+for p in zynqtag-detect zynqtag-planes zynqtag-bench zynqtag-render zynqtag-track; do
 	run "$bin/$p" --version
 	expect_rc 0 "$p --version"
 	[ "$out" = "$p $version" ] || fail "$p --version printed '$out', expected '$p $version'"
@@ -32,13 +32,33 @@ for p in zynqtag-detect zynqtag-planes zynqtag-bench; do
 	grep -q "^Usage: $p" out.txt || fail "$p --help: no usage line"
 	grep -q -- "--quiet" out.txt || fail "$p --help: no --quiet"
 	[ -z "$err" ] || fail "$p --help wrote to stderr: $err"
-	mode=; [ $p = zynqtag-bench ] && mode=pose
+	mode=; [ $p = zynqtag-bench ] && mode=pose; [ $p = zynqtag-render ] && mode="-o x.png"
 	run "$bin/$p" $mode --no-such-option scene.png
 	expect_rc 2 "$p --no-such-option"
 	grep -q -- "--no-such-option" err.txt || fail "$p: the unknown option is not named: $err"
 	run "$bin/$p"
 	expect_rc 2 "$p without arguments"
+	run "$bin/$p" --quiet --version
+	expect_rc 0 "$p --quiet --version"
 done
+
+# zynqtag-render: usage errors 2, a run that cannot write its image 1
+run "$bin/zynqtag-render" -o x.png --jpeg 101
+expect_rc 2 "zynqtag-render --jpeg 101"
+grep -q -- "--jpeg: expected an integer in 0..100, got '101'" err.txt || fail "render --jpeg: $err"
+run "$bin/zynqtag-render" -o no/such/dir/x.png
+expect_rc 1 "zynqtag-render -o no/such/dir/x.png"
+run "$bin/zynqtag-render" -o full.png --random-tags tag36h11,500,100,120
+grep -q "placed .* of 500 random tags" err.txt || fail "render: no note of a full frame: $err"
+run "$bin/zynqtag-render" --quiet -o full.png --random-tags tag36h11,500,100,120
+[ -z "$err" ] || fail "zynqtag-render --quiet wrote to stderr: $err"
+# zynqtag-bench: every mode refuses an option it does not have
+for m in planes negatives; do
+	run "$bin/zynqtag-bench" $m --no-such-option
+	expect_rc 2 "zynqtag-bench $m --no-such-option"
+done
+run "$bin/zynqtag-bench" negatives nosuchfamily
+expect_rc 2 "zynqtag-bench negatives nosuchfamily"
 
 # zynqtag-bench: each mode's --help prints its options and runs nothing
 for m in detect pose planes accel real; do
@@ -115,6 +135,26 @@ assert all(isinstance(v, (int, float)) for v in r["timing_ms"].values()), r["tim
 d = r["detections"][0]
 assert d["id"] == 5 and isinstance(d["margin"], float), d
 PY
+
+# zynqtag-track: the same JSON layout; a calibration for another size refused
+run "$bin/zynqtag-track" -q --source scene.png --camera 554,554,319.5,239.5 --tag-size 0.1 \
+	--backend cpu --max-frames 1 --json -
+expect_rc 0 "zynqtag-track --json -"
+python3 - out.txt <<'PY' || fail "zynqtag-track JSON layout: $(head -c 400 out.txt)"
+import json, sys
+def no_nan(c):
+    raise ValueError("non-JSON constant " + c)
+recs = [json.loads(l, parse_constant=no_nan) for l in open(sys.argv[1])]
+assert recs and all(r["schema"] == 2 for r in recs), recs
+assert recs[0]["backend"] == {"kind": "cpu", "device": None, "reason": None}, recs[0]["backend"]
+assert recs[-1]["stats"]["backend"]["kind"] == "cpu", recs[-1]
+PY
+printf '%%YAML:1.0\n---\nimage_width: 1280\nimage_height: 720\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [1040, 0, 637, 0, 1030, 362, 0, 0, 1]\n' >cam720.yaml
+run "$bin/zynqtag-track" --source scene.png --calib cam720.yaml --tag-size 0.1 --json -
+expect_rc 1 "zynqtag-track with a 1280x720 calibration on 640x480 frames"
+grep -q "640x480 frame, but the calibration (cam720.yaml) is for 1280x720" err.txt ||
+	fail "track calibration size: $err"
+[ -z "$out" ] || fail "zynqtag-track ran with the wrong calibration: $out"
 
 # live inputs: a PGM stream on stdin, an image sequence, a GStreamer pipeline
 "$bin/zynqtag-render" -o tag7.pgm --tag tag36h11,7,0.1,0,0,0.5 --margin 1 >/dev/null || fail "render tag7.pgm"
