@@ -15,6 +15,8 @@ profile=${1:-test}
 DEMO_PACKAGES=(
   build-essential cmake pkg-config
   libopencv-dev libapriltag-dev libeigen3-dev libdrm-dev
+  # MJPEG webcams: their frames decoded to gray (lib/src/accel/jpeg_gray.cpp)
+  libjpeg62-turbo-dev
   # the programs' command lines and JSON output (tools/common; header-only)
   libcli11-dev nlohmann-json3-dev
   # the programs' manual pages, generated from --help at build time

@@ -1,12 +1,14 @@
 # libzynqtag's accelerator API: backends (V4L2 m2m, CPU), dmabuf allocators,
-# camera source, the C API.
+# camera source, the JPEG decoder of MJPEG cameras, the C API.
 find_package(Threads REQUIRED)
 target_sources(zynqtag PRIVATE
   accel.cpp
   camera_source.cpp
+  capture_format.cpp
   c_api.cpp
   cpu_backend.cpp
   dmabuf.cpp
+  jpeg_gray.cpp
   unique_fd.cpp
   v4l2_backend.cpp
   v4l2_device.cpp)
@@ -43,4 +45,23 @@ else()
   else()
     message(STATUS "libzynqtag (armhf): no libdrm2:armhf, DRM allocator on raw ioctls")
   endif()
+endif()
+
+# libjpeg-turbo for MJPEG / JPEG cameras (host: pkg-config libjpeg, Debian's
+# libjpeg62-turbo-dev). Without it the library still builds and refuses those
+# formats by name. Only jpeg_gray.cpp sees the define, so the two builds share
+# every other object.
+option(ZT_JPEG "decode MJPEG / JPEG cameras with libjpeg-turbo when found" ON)
+if(ZT_JPEG AND NOT ZT_CROSS_ARMHF)
+  pkg_check_modules(LIBJPEG IMPORTED_TARGET libjpeg)
+endif()
+if(LIBJPEG_FOUND)
+  target_link_libraries(zynqtag PRIVATE PkgConfig::LIBJPEG)
+  set_property(SOURCE jpeg_gray.cpp TARGET_DIRECTORY zynqtag APPEND PROPERTY COMPILE_DEFINITIONS
+    ZT_HAVE_LIBJPEG=1)
+  set(ZT_PC_REQUIRES_PRIVATE "${ZT_PC_REQUIRES_PRIVATE} libjpeg" CACHE INTERNAL
+    "pkg-config Requires.private of zynqtag")
+  message(STATUS "libzynqtag: MJPEG / JPEG cameras through libjpeg-turbo ${LIBJPEG_VERSION}")
+else()
+  message(STATUS "libzynqtag: no libjpeg-turbo, MJPEG / JPEG cameras refused")
 endif()

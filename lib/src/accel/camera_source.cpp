@@ -3,14 +3,17 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <time.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <vector>
 
 #include <zynqtag/dmabuf.hpp>
 #include <zynqtag/error.hpp>
+#include <zynqtag/jpeg_gray.hpp>
 
 #include "accel/v4l2_device.hpp"
 
@@ -27,15 +30,145 @@ struct CaptureSource::Impl {
     std::ptrdiff_t luma_stride = 0;
     std::size_t luma_size = 0;  // bytes of the luma plane's buffer
     bool in_place = false;
+    bool jpeg = false;  // MJPEG / JPEG: decoded into the copy
     bool streaming = false;
     uint64_t conversions = 0;
+    uint64_t corrupt = 0;
+    char corrupt_reason[256] = "";  // fixed: a corrupt frame allocates nothing
+    std::string note;
+    std::unique_ptr<JpegGrayDecoder> decoder;
 
     struct Buf {
         UniqueFD fd;  // exported plane 0 (the luma)
         DmabufMap map;
-        Image<uint8_t> luma;  // YUYV: extracted luma
+        Image<uint8_t> luma;  // YUYV: extracted luma; MJPEG / JPEG: decoded
     };
     std::vector<Buf> bufs;
+
+    // What VIDIOC_DQBUF said of one buffer.
+    struct Dq {
+        uint32_t index = 0, sequence = 0, flags = 0;
+        uint32_t bytesused = 0, data_offset = 0;  // plane 0
+        timeval timestamp{};
+    };
+
+    // VIDIOC_DQBUF, waiting at most t ms; false when nothing came.
+    bool dq(int t, Dq& out) {
+        v4l2_plane pl[VIDEO_MAX_PLANES] = {};
+        v4l2_buffer b{};
+        b.type = type;
+        b.memory = V4L2_MEMORY_MMAP;
+        if (mplane) {
+            b.m.planes = pl;
+            b.length = static_cast<uint32_t>(num_planes);
+        }
+        int r = node.ioctl(VIDIOC_DQBUF, &b);
+        if (r == -EAGAIN) {
+            if (t == 0 || node.wait(POLLIN, t) == 0)
+                return false;
+            r = node.ioctl(VIDIOC_DQBUF, &b);
+            if (r == -EAGAIN)
+                return false;
+        }
+        if (r < 0)
+            node.fail("VIDIOC_DQBUF", -r);
+        if (b.index >= bufs.size())
+            node.fail("VIDIOC_DQBUF: buffer index " + std::to_string(b.index) + " out of range",
+                      EIO);
+        out.index = b.index;
+        out.sequence = b.sequence;
+        out.flags = b.flags;
+        out.timestamp = b.timestamp;
+        out.bytesused = mplane ? pl[0].bytesused : b.bytesused;
+        out.data_offset = mplane ? pl[0].data_offset : 0;
+        return true;
+    }
+
+    void qbuf(uint32_t index) {
+        v4l2_plane pl[VIDEO_MAX_PLANES] = {};
+        v4l2_buffer b{};
+        b.type = type;
+        b.memory = V4L2_MEMORY_MMAP;
+        b.index = index;
+        if (mplane) {
+            b.m.planes = pl;
+            b.length = static_cast<uint32_t>(num_planes);
+        }
+        node.xioctl(VIDIOC_QBUF, &b, "VIDIOC_QBUF");
+    }
+
+    // The frame of a dequeued buffer, its luma converted; false (the buffer
+    // mapped no more) when it cannot be decoded.
+    bool fill(const Dq& d, CaptureFrame& f) {
+        Buf& buf = bufs[d.index];
+        f.index = static_cast<int>(d.index);
+        f.sequence = d.sequence;
+        f.timestamp_us = static_cast<uint64_t>(d.timestamp.tv_sec) * 1000000u +
+                         static_cast<uint64_t>(d.timestamp.tv_usec);
+        f.monotonic = (d.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
+        f.in_place = in_place;
+        f.dmabuf = DmabufFrame{buf.fd.get(), 0, luma_stride, cfg.width, cfg.height};
+        buf.map.begin(DmabufMap::kRead);
+        if (in_place) {
+            f.luma = GrayView{buf.map.data(), cfg.width, cfg.height, luma_stride};
+        } else if (jpeg) {
+            // bytesused counts from the plane's start, data_offset included.
+            const std::size_t end = std::min<std::size_t>(d.bytesused, buf.map.size());
+            const std::size_t off = std::min<std::size_t>(d.data_offset, end);
+            if (!decoder->decode(buf.map.data() + off, end - off, buf.luma.view())) {
+                buf.map.end(DmabufMap::kRead);
+                ++corrupt;
+                std::snprintf(corrupt_reason, sizeof corrupt_reason, "%s", decoder->reason());
+                return false;
+            }
+            ++conversions;
+            f.luma = buf.luma.view();
+        } else {
+            // YUYV: Y0 U Y1 V, luma every other byte.
+            auto dst = buf.luma.view();
+            for (int y = 0; y < cfg.height; ++y) {
+                const uint8_t* s = buf.map.data() + static_cast<std::ptrdiff_t>(y) * luma_stride;
+                uint8_t* o = dst.row(y);
+                for (int x = 0; x < cfg.width; ++x)
+                    o[x] = s[2 * x];
+            }
+            ++conversions;
+            f.luma = buf.luma.view();
+        }
+        return true;
+    }
+
+    std::optional<CaptureFrame> take(int timeout_ms, bool newest, uint64_t* skipped) {
+        if (!streaming)
+            throw InvalidArgument(description + ": dequeue before start()");
+        const int t = timeout_ms < 0 ? cfg.timeout_ms : timeout_ms;
+        const int64_t deadline = now_ms() + t;
+        for (;;) {
+            Dq d;
+            if (!dq(static_cast<int>(std::max<int64_t>(0, deadline - now_ms())), d))
+                return std::nullopt;
+            Dq later;
+            while (newest && dq(0, later)) {
+                qbuf(d.index);
+                if (skipped)
+                    ++*skipped;
+                d = later;
+            }
+            CaptureFrame f;
+            if (fill(d, f))
+                return f;
+            // undecodable: back to the camera, and wait for the next one
+            qbuf(d.index);
+            if (now_ms() >= deadline)
+                return std::nullopt;
+        }
+    }
+
+    static int64_t now_ms() {
+        timespec ts;
+        clock_gettime(CLOCK_MONOTONIC, &ts);
+        return static_cast<int64_t>(ts.tv_sec) * 1000 + ts.tv_nsec / 1000000;
+    }
 
     int try_format(uint32_t f, v4l2_format& out) {
         v4l2_format fmt{};
@@ -59,16 +192,42 @@ struct CaptureSource::Impl {
 
 namespace {
 
-bool offers(const detail::V4l2Node& n, uint32_t type, uint32_t fourcc) {
-    for (uint32_t i = 0;; ++i) {
+// The device's formats with their frame sizes (VIDIOC_ENUM_FMT, _FRAMESIZES).
+std::vector<CaptureOffer> list_offers(const detail::V4l2Node& n, uint32_t type) {
+    std::vector<CaptureOffer> out;
+    for (uint32_t i = 0; i < 64; ++i) {
         v4l2_fmtdesc d{};
         d.index = i;
         d.type = type;
         if (n.ioctl(VIDIOC_ENUM_FMT, &d) < 0)
-            return false;
-        if (d.pixelformat == fourcc)
-            return true;
+            break;
+        CaptureOffer o;
+        o.fourcc = d.pixelformat;
+        for (uint32_t k = 0; k < 256; ++k) {
+            v4l2_frmsizeenum fs{};
+            fs.index = k;
+            fs.pixel_format = d.pixelformat;
+            if (n.ioctl(VIDIOC_ENUM_FRAMESIZES, &fs) < 0)
+                break;
+            CaptureOffer::Sizes s;
+            if (fs.type == V4L2_FRMSIZE_TYPE_DISCRETE) {
+                s.min_w = s.max_w = static_cast<int>(fs.discrete.width);
+                s.min_h = s.max_h = static_cast<int>(fs.discrete.height);
+            } else {
+                s.min_w = static_cast<int>(fs.stepwise.min_width);
+                s.max_w = static_cast<int>(fs.stepwise.max_width);
+                s.step_w = static_cast<int>(fs.stepwise.step_width);
+                s.min_h = static_cast<int>(fs.stepwise.min_height);
+                s.max_h = static_cast<int>(fs.stepwise.max_height);
+                s.step_h = static_cast<int>(fs.stepwise.step_height);
+            }
+            o.sizes.push_back(s);
+            if (fs.type != V4L2_FRMSIZE_TYPE_DISCRETE)
+                break;
+        }
+        out.push_back(std::move(o));
     }
+    return out;
 }
 
 std::string first_capture_node() {
@@ -101,21 +260,12 @@ CaptureSource::CaptureSource(const CaptureConfig& config) : impl_(std::make_uniq
     m.mplane = m.node.is_capture_mplane();
     m.type = m.mplane ? V4L2_BUF_TYPE_VIDEO_CAPTURE_MPLANE : V4L2_BUF_TYPE_VIDEO_CAPTURE;
 
-    const uint32_t prefs[] = {V4L2_PIX_FMT_GREY, V4L2_PIX_FMT_NV12, V4L2_PIX_FMT_NV12M,
-                              V4L2_PIX_FMT_YUYV};
-    uint32_t want = config.fourcc;
-    if (!want) {
-        for (uint32_t f : prefs)
-            if (offers(m.node, m.type, f)) {
-                want = f;
-                break;
-            }
-    }
-    if (!want || !offers(m.node, m.type, want))
-        m.node.fail("VIDIOC_ENUM_FMT: none of GREY, NV12, NV12M, YUYV" +
-                        (config.fourcc ? " (asked " + detail::fourcc_str(config.fourcc) + ")"
-                                       : std::string()),
-                    EINVAL);
+    const CaptureChoice choice = choose_capture_format(list_offers(m.node, m.type), config.width,
+                                                       config.height, config.fourcc);
+    if (!choice.fourcc)
+        m.node.fail("VIDIOC_ENUM_FMT: " + choice.why, EINVAL);
+    const uint32_t want = choice.fourcc;
+    m.note = choice.why;
     v4l2_format f{};
     if (int r = m.try_format(want, f); r < 0)
         m.node.fail("VIDIOC_S_FMT(" + detail::fourcc_str(want) + ")", -r);
@@ -141,7 +291,10 @@ CaptureSource::CaptureSource(const CaptureConfig& config) : impl_(std::make_uniq
                               ", the camera set " + detail::fourcc_str(pf) + " " +
                               std::to_string(w) + "x" + std::to_string(h));
     m.fourcc = pf;
-    m.in_place = pf != V4L2_PIX_FMT_YUYV;
+    m.jpeg = choice.decoded;
+    m.in_place = pf != V4L2_PIX_FMT_YUYV && !m.jpeg;
+    if (m.jpeg)
+        m.decoder = std::make_unique<JpegGrayDecoder>();
     if (pf == V4L2_PIX_FMT_YUYV && m.luma_stride < 2 * config.width)
         throw InvalidArgument(path + ": YUYV bytesperline " + std::to_string(m.luma_stride) +
                               " cannot hold a line");
@@ -167,11 +320,16 @@ CaptureSource::CaptureSource(const CaptureConfig& config) : impl_(std::make_uniq
         if (!m.in_place)
             b.luma.resize(config.width, config.height);
     }
+    if (m.jpeg)  // the decoded copy is what the accelerator reads
+        m.luma_stride = m.bufs[0].luma.view().stride;
     m.description = "camera " + path + " (" + m.node.driver() + ", " + detail::fourcc_str(pf) +
                     " " + std::to_string(w) + "x" + std::to_string(h) + ", stride " +
                     std::to_string(m.luma_stride) +
                     (m.mplane ? ", multi-planar" : ", single-planar") +
-                    (m.in_place ? ", zero-copy luma" : ", luma copied") + ")";
+                    (m.in_place ? ", zero-copy luma"
+                     : m.jpeg   ? ", decoded to gray (libjpeg-turbo)"
+                                : ", luma copied") +
+                    ")";
 }
 
 CaptureSource::~CaptureSource() {
@@ -212,56 +370,11 @@ void CaptureSource::stop() {
 }
 
 std::optional<CaptureFrame> CaptureSource::dequeue(int timeout_ms) {
-    Impl& m = *impl_;
-    if (!m.streaming)
-        throw InvalidArgument(m.description + ": dequeue before start()");
-    const int t = timeout_ms < 0 ? m.cfg.timeout_ms : timeout_ms;
-    v4l2_plane pl[VIDEO_MAX_PLANES] = {};
-    v4l2_buffer b{};
-    b.type = m.type;
-    b.memory = V4L2_MEMORY_MMAP;
-    if (m.mplane) {
-        b.m.planes = pl;
-        b.length = static_cast<uint32_t>(m.num_planes);
-    }
-    int r = m.node.ioctl(VIDIOC_DQBUF, &b);
-    if (r == -EAGAIN) {
-        const short rev = m.node.wait(POLLIN, t);
-        if (rev == 0)
-            return std::nullopt;
-        r = m.node.ioctl(VIDIOC_DQBUF, &b);
-        if (r == -EAGAIN)
-            return std::nullopt;
-    }
-    if (r < 0)
-        m.node.fail("VIDIOC_DQBUF", -r);
-    if (b.index >= m.bufs.size())
-        m.node.fail("VIDIOC_DQBUF: buffer index " + std::to_string(b.index) + " out of range", EIO);
-    Impl::Buf& buf = m.bufs[b.index];
-    CaptureFrame f;
-    f.index = static_cast<int>(b.index);
-    f.sequence = b.sequence;
-    f.timestamp_us = static_cast<uint64_t>(b.timestamp.tv_sec) * 1000000u +
-                     static_cast<uint64_t>(b.timestamp.tv_usec);
-    f.monotonic = (b.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
-    f.in_place = m.in_place;
-    f.dmabuf = DmabufFrame{buf.fd.get(), 0, m.luma_stride, m.cfg.width, m.cfg.height};
-    buf.map.begin(DmabufMap::kRead);
-    if (m.in_place) {
-        f.luma = GrayView{buf.map.data(), m.cfg.width, m.cfg.height, m.luma_stride};
-    } else {
-        // YUYV: Y0 U Y1 V, luma every other byte.
-        auto dst = buf.luma.view();
-        for (int y = 0; y < m.cfg.height; ++y) {
-            const uint8_t* s = buf.map.data() + static_cast<std::ptrdiff_t>(y) * m.luma_stride;
-            uint8_t* d = dst.row(y);
-            for (int x = 0; x < m.cfg.width; ++x)
-                d[x] = s[2 * x];
-        }
-        ++m.conversions;
-        f.luma = buf.luma.view();
-    }
-    return f;
+    return impl_->take(timeout_ms, false, nullptr);
+}
+
+std::optional<CaptureFrame> CaptureSource::dequeue_newest(int timeout_ms, uint64_t* skipped) {
+    return impl_->take(timeout_ms, true, skipped);
 }
 
 void CaptureSource::requeue(const CaptureFrame& frame) {
@@ -270,16 +383,7 @@ void CaptureSource::requeue(const CaptureFrame& frame) {
         throw InvalidArgument(m.description + ": requeue of buffer " + std::to_string(frame.index) +
                               " that is not this camera's");
     m.bufs[static_cast<std::size_t>(frame.index)].map.end(DmabufMap::kRead);
-    v4l2_plane pl[VIDEO_MAX_PLANES] = {};
-    v4l2_buffer b{};
-    b.type = m.type;
-    b.memory = V4L2_MEMORY_MMAP;
-    b.index = static_cast<uint32_t>(frame.index);
-    if (m.mplane) {
-        b.m.planes = pl;
-        b.length = static_cast<uint32_t>(m.num_planes);
-    }
-    m.node.xioctl(VIDIOC_QBUF, &b, "VIDIOC_QBUF");
+    m.qbuf(static_cast<uint32_t>(frame.index));
 }
 
 void CaptureSource::queue_into(Accelerator& acc, const CaptureFrame& frame, uint64_t cookie) const {
@@ -312,6 +416,15 @@ int CaptureSource::buffers() const {
 }
 uint64_t CaptureSource::conversions() const {
     return impl_->conversions;
+}
+uint64_t CaptureSource::corrupt() const {
+    return impl_->corrupt;
+}
+const char* CaptureSource::corrupt_reason() const {
+    return impl_->corrupt_reason;
+}
+const std::string& CaptureSource::format_note() const {
+    return impl_->note;
 }
 const std::string& CaptureSource::description() const {
     return impl_->description;
