@@ -758,9 +758,10 @@ void Tracker::report(bool final_report) {
         }
         std::fprintf(json_,
                      "}, \"mavlink_sent\": %llu, \"mavlink_lost\": %llu, \"source_errors\": %llu, "
-                     "\"accel_faults\": %llu}}\n",
+                     "\"source_corrupt\": %llu, \"accel_faults\": %llu}}\n",
                      static_cast<unsigned long long>(sent), static_cast<unsigned long long>(errs),
                      static_cast<unsigned long long>(src_->errors),
+                     static_cast<unsigned long long>(src_->corrupt),
                      static_cast<unsigned long long>(accel_faults_));
         std::fflush(json_);
     }
@@ -883,7 +884,8 @@ void define(CLI::App& app, Options& o) {
         ->capture_default_str()
         ->type_name("WxH")
         ->check(zt::tools::frame_size());
-    app.add_option("--pixel-format", o.pixel_format, "camera format: auto, GREY, YUYV, NV12, NV12M")
+    app.add_option("--pixel-format", o.pixel_format,
+                   "camera format: auto, GREY, YUYV, NV12, NV12M, MJPEG, JPEG")
         ->capture_default_str()
         ->check(check("FORMAT", [](const std::string& v) { fourcc_from_string(v); }));
     app.add_option("--buffers", o.buffers, "camera buffers")

@@ -41,7 +41,12 @@ uint32_t fourcc_from_string(const std::string& s) {
         return V4L2_PIX_FMT_NV12;
     if (s == "NV12M")
         return V4L2_PIX_FMT_NV12M;
-    throw InvalidArgument("pixel format '" + s + "': expected auto, GREY, YUYV, NV12 or NV12M");
+    if (s == "MJPEG" || s == "MJPG")
+        return V4L2_PIX_FMT_MJPEG;
+    if (s == "JPEG")
+        return V4L2_PIX_FMT_JPEG;
+    throw InvalidArgument("pixel format '" + s +
+                          "': expected auto, GREY, YUYV, NV12, NV12M, MJPEG or JPEG");
 }
 
 namespace {
@@ -67,17 +72,14 @@ class CameraSource final : public Source {
                 return Next::Timeout;
         }
         try {
-            auto cf = cap_->dequeue(timeout_ms);
+            // newer frames waiting: the newest, the older given back
+            // undecoded (counted)
+            uint64_t skipped = 0;
+            auto cf = cap_->dequeue_newest(timeout_ms, &skipped);
+            note_corrupt();
             if (!cf)
                 return Next::Timeout;
-            // newer frames waiting: take the newest, give the older back (counted)
-            while (auto newer = cap_->dequeue(0)) {
-                count(*cf);
-                cap_->requeue(*cf);
-                dropped++;
-                cf = newer;
-            }
-            count(*cf);
+            count(*cf, skipped);
             f.cam = *cf;
             f.gray = cf->luma;
             f.slot = cf->index;
@@ -148,12 +150,37 @@ class CameraSource final : public Source {
         return now;
     }
 
-    void count(const CaptureFrame& cf) {
-        frames_in++;
-        if (have_seq_ && cf.sequence > last_seq_ + 1)
-            dropped += cf.sequence - last_seq_ - 1;
+    // The frame, the older ones skipped for it, and the frames the camera
+    // skipped (sequence gaps) that were not skipped or refused here.
+    void count(const CaptureFrame& cf, uint64_t skipped) {
+        frames_in += 1 + skipped;
+        const uint64_t gap =
+            have_seq_ && cf.sequence > last_seq_ + 1 ? cf.sequence - last_seq_ - 1 : 0;
+        const uint64_t known = skipped + corrupt_since_;
+        dropped += skipped + (gap > known ? gap - known : 0);
+        corrupt_since_ = 0;
         last_seq_ = cf.sequence;
         have_seq_ = true;
+    }
+
+    // Frames the camera source could not decode (MJPEG): dropped, with the
+    // reason on the first and then at most every 10 s.
+    void note_corrupt() {
+        const uint64_t n = cap_->corrupt() - corrupt_seen_;
+        if (!n)
+            return;
+        corrupt_seen_ = cap_->corrupt();
+        frames_in += n;
+        dropped += n;
+        corrupt += n;
+        corrupt_since_ += n;
+        const int64_t now = monotonic_us();
+        if (corrupt == n || now - corrupt_said_us_ >= 10000000) {
+            std::fprintf(stderr,
+                         "zynqtag-track: camera frame dropped, undecodable: %s (%llu so far)\n",
+                         cap_->corrupt_reason(), static_cast<unsigned long long>(corrupt));
+            corrupt_said_us_ = now;
+        }
     }
 
     bool try_open(bool first) {
@@ -170,6 +197,10 @@ class CameraSource final : public Source {
             cap->start();
             cap_ = std::move(cap);
             have_seq_ = false;
+            corrupt_seen_ = corrupt_since_ = 0;
+            if (!noted_ && !cap_->format_note().empty())
+                std::fprintf(stderr, "zynqtag-track: %s\n", cap_->format_note().c_str());
+            noted_ = true;
             if (!first || failures_)
                 std::fprintf(stderr, "zynqtag-track: camera back: %s\n",
                              cap_->description().c_str());
@@ -203,6 +234,10 @@ class CameraSource final : public Source {
     uint32_t last_seq_ = 0;
     bool have_seq_ = false;
     int failures_ = 0;
+    uint64_t corrupt_seen_ = 0;   // cap_->corrupt() already counted
+    uint64_t corrupt_since_ = 0;  // refused since the last frame (in its sequence gap)
+    int64_t corrupt_said_us_ = 0;
+    bool noted_ = false;  // the format choice said (once, not at every reopen)
 };
 
 // ---- files --------------------------------------------------------------------

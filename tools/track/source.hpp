@@ -1,6 +1,6 @@
 // Frame sources of zynqtag-track: a V4L2 capture device (zt::CaptureSource:
 // the buffers' own timestamps, GREY / NV12 by dmabuf into the accelerator,
-// YUYV's luma copied), or files: an image, a printf-style image sequence
+// YUYV's luma copied, MJPEG decoded to gray), or files: an image, a printf-style image sequence
 // ("frames/%04d.pgm") or a video. PGM images are read by zynqtag itself; other
 // images and videos through OpenCV where the build has it.
 #pragma once
@@ -30,7 +30,7 @@ enum class Next { Frame, Timeout, End, Lost };
 struct SourceConfig {
     std::string source;
     int width = 640, height = 480;  // camera
-    uint32_t fourcc = 0;            // camera, 0: GREY, NV12, NV12M, YUYV, first offered
+    uint32_t fourcc = 0;            // camera, 0: zt::choose_capture_format
     int buffers = 4;
     int timeout_ms = 2000;
 };
@@ -57,13 +57,15 @@ class Source {
     uint64_t frames_in = 0;  // frames delivered by the device or file
     uint64_t dropped = 0;    // frames the device skipped (sequence gaps) or we skipped for newer
     uint64_t errors = 0;     // device failures (each followed by a reopen)
+    uint64_t corrupt = 0;    // camera frames that could not be decoded (also in dropped)
 };
 
 // Opens SRC: a character device -> camera, otherwise a file. Throws zt::Error
 // when a file cannot be opened; a camera that is absent is retried.
 std::unique_ptr<Source> open_source(const SourceConfig& cfg);
 
-// "GREY", "YUYV", "NV12", "NV12M", "auto" -> fourcc (0 for auto). Throws InvalidArgument.
+// "GREY", "YUYV", "NV12", "NV12M", "MJPEG" (or "MJPG"), "JPEG", "auto" -> fourcc
+// (0 for auto). Throws InvalidArgument.
 uint32_t fourcc_from_string(const std::string& s);
 
 }  // namespace zt::track
