@@ -1,5 +1,6 @@
 # Host tests of the accelerator API (CPU backend, V4L2 discovery and argument
-# errors), the C API compiled as C, and the no-allocation steady state. The
+# errors), the C API compiled as C, the no-allocation steady state, and the
+# MJPEG decoder and capture format choice. The
 # device paths run in the VM bench (tests/vm-accel, tests/vm/guest.d/accel.sh).
 # The VM guest program (armhf, library only) builds in both builds.
 add_subdirectory(vm)
@@ -35,6 +36,31 @@ set_tests_properties(accel.c_api PROPERTIES LABELS "accel;asan;tsan")
 set_tests_properties(accel.no_heap_allocation_steady_state PROPERTIES LABELS "accel;asan")
 add_dependencies(zt_asan_tests zt_test_accel zt_test_accel_c_api zt_test_accel_no_alloc)
 add_dependencies(zt_tsan_tests zt_test_accel zt_test_accel_c_api)
+
+# MJPEG cameras without a camera: the JPEG decoder on ../shared/real against
+# OpenCV, corrupt frames, the format choice on made-up format lists; its
+# steady state allocation-free (every malloc counted, libjpeg's included).
+set(zt_real_dir ${PROJECT_SOURCE_DIR}/../shared/real)
+add_executable(zt_test_jpeg test_jpeg.cpp)
+# (libjpeg's encoder makes the 4:2:2 / 4:2:0 / 4:4:4 / gray camera frames)
+pkg_check_modules(ZT_TEST_LIBJPEG IMPORTED_TARGET libjpeg)
+target_link_libraries(zt_test_jpeg PRIVATE zynqtag zt_warnings GTest::gtest_main ${OpenCV_LIBS})
+if(ZT_TEST_LIBJPEG_FOUND)
+  target_link_libraries(zt_test_jpeg PRIVATE PkgConfig::ZT_TEST_LIBJPEG)
+  target_compile_definitions(zt_test_jpeg PRIVATE ZT_TEST_LIBJPEG=1)
+endif()
+target_include_directories(zt_test_jpeg SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(zt_test_jpeg PRIVATE ZT_REAL_DIR="${zt_real_dir}")
+gtest_discover_tests(zt_test_jpeg DISCOVERY_TIMEOUT 60 PROPERTIES LABELS accel TIMEOUT 300)
+if(NOT ZT_SANITIZE)
+  add_executable(zt_test_jpeg_no_alloc test_jpeg_no_alloc.cpp)
+  target_link_libraries(zt_test_jpeg_no_alloc PRIVATE zynqtag zt_warnings ${OpenCV_LIBS})
+  target_include_directories(zt_test_jpeg_no_alloc SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_compile_definitions(zt_test_jpeg_no_alloc PRIVATE ZT_REAL_DIR="${zt_real_dir}")
+  add_test(NAME accel.jpeg_no_heap_allocation_steady_state COMMAND zt_test_jpeg_no_alloc)
+  set_tests_properties(accel.jpeg_no_heap_allocation_steady_state PROPERTIES LABELS accel
+    TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS")
+endif()
 
 # The benchmark runs (CPU here; the V4L2 rows appear where the device is): its
 # exit status and its JSON rows both count (bench_runs.cmake).
