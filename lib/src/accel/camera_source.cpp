@@ -64,7 +64,7 @@ struct CaptureSource::Impl {
         }
         int r = node.ioctl(VIDIOC_DQBUF, &b);
         if (r == -EAGAIN) {
-            if (t == 0 || node.wait(POLLIN, t) == 0)
+            if (node.wait(POLLIN, t) == 0)
                 return false;
             r = node.ioctl(VIDIOC_DQBUF, &b);
             if (r == -EAGAIN)
@@ -115,10 +115,15 @@ struct CaptureSource::Impl {
             // bytesused counts from the plane's start, data_offset included.
             const std::size_t end = std::min<std::size_t>(d.bytesused, buf.map.size());
             const std::size_t off = std::min<std::size_t>(d.data_offset, end);
-            if (!decoder->decode(buf.map.data() + off, end - off, buf.luma.view())) {
+            // uvcvideo hands out frames it knows are damaged with the error
+            // flag (its nodrop mode): not worth a decode
+            const bool flagged = d.flags & V4L2_BUF_FLAG_ERROR;
+            if (flagged || !decoder->decode(buf.map.data() + off, end - off, buf.luma.view())) {
                 buf.map.end(DmabufMap::kRead);
                 ++corrupt;
-                std::snprintf(corrupt_reason, sizeof corrupt_reason, "%s", decoder->reason());
+                std::snprintf(corrupt_reason, sizeof corrupt_reason, "%s",
+                              flagged ? "the camera marked the frame bad (V4L2_BUF_FLAG_ERROR)"
+                                      : decoder->reason());
                 return false;
             }
             ++conversions;
