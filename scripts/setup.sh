@@ -39,6 +39,8 @@ TEST_PACKAGES=(
   libapriltag3:armhf
   # the accelerator's DRM dumb-buffer allocator for armhf (the VM's vgem test)
   libdrm2:armhf
+  # MJPEG cameras in the armhf build (the headers are the host's libjpeg62-turbo-dev)
+  libjpeg62-turbo:armhf
   # kernel module: cross build, checkpatch (from linux-source), sparse, VM bench
   bc bison flex libssl-dev libelf-dev kmod cpio xz-utils
   sparse linux-source qemu-system-arm

@@ -16,6 +16,12 @@ function(zt_gtest_labels list)
   file(WRITE ${f} "if(${list})\n  set_tests_properties(\${${list}} PROPERTIES LABELS \"${ARGN}\")\nendif()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${f})
 endfunction()
+# make armhf's sysroot of Debian's armhf packages: the armhf programs' last
+# library directory under qemu-arm, for the libraries multiarch may not have
+# (libjpeg62-turbo:armhf).
+set(ZT_ARMHF_TEST_SYSROOT ${CMAKE_BINARY_DIR}/armhf-sysroot CACHE PATH "make armhf's sysroot")
+set(zt_armhf_sysroot_lib ${ZT_ARMHF_TEST_SYSROOT}/usr/lib/arm-linux-gnueabihf)
+
 foreach(part planes hls accel detect pose render install cli fuzz armhf a9 format track capi python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})

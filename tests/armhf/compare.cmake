@@ -30,7 +30,9 @@ execute_process(COMMAND ${HOST} ${fams} ${files} RESULT_VARIABLE rc OUTPUT_VARIA
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "host detector failed: ${err}")
 endif()
-execute_process(COMMAND ${CMAKE_COMMAND} -E env LD_LIBRARY_PATH=${ARMLIB}:/usr/lib/arm-linux-gnueabihf
+# make armhf's sysroot last: libraries multiarch may not have (libjpeg62-turbo:armhf)
+execute_process(COMMAND ${CMAKE_COMMAND} -E env
+  LD_LIBRARY_PATH=${ARMLIB}:/usr/lib/arm-linux-gnueabihf:${SYSROOTLIB}
   ${QEMU} -L /usr/arm-linux-gnueabihf ${ARM} ${fams} ${files}
   RESULT_VARIABLE rc OUTPUT_VARIABLE arm ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)

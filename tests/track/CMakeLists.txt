@@ -33,7 +33,8 @@ set_tests_properties(track.config PROPERTIES LABELS track TIMEOUT 300
 set(ZT_TRACK_ARMHF_DIR ${PROJECT_SOURCE_DIR}/build-armhf CACHE PATH "the `make armhf` build directory")
 find_program(ZT_QEMU_ARM_TRACK qemu-arm)
 add_test(NAME track.armhf_same_as_host COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/armhf_same.sh
-  ${CMAKE_BINARY_DIR}/bin ${ZT_TRACK_ARMHF_DIR} ${ZT_QEMU_ARM_TRACK} ${CMAKE_CURRENT_BINARY_DIR}/armhf)
+  ${CMAKE_BINARY_DIR}/bin ${ZT_TRACK_ARMHF_DIR} ${ZT_QEMU_ARM_TRACK} ${CMAKE_CURRENT_BINARY_DIR}/armhf
+  ${zt_armhf_sysroot_lib})
 set_tests_properties(track.armhf_same_as_host PROPERTIES LABELS "track;armhf" TIMEOUT 300
   PASS_REGULAR_EXPRESSION "[1-9][0-9]* passed, 0 failed")
 

@@ -3,9 +3,9 @@
 # rendered frames and sends the same messages as the host build: the same
 # tags in every frame, LANDING_TARGET and VISION_POSITION_ESTIMATE values
 # within 1e-5 relative (the two C libraries' libm may differ in the last bits).
-#   armhf_same.sh BUILD/bin ARMHF_BUILD QEMU WORK
+#   armhf_same.sh BUILD/bin ARMHF_BUILD QEMU WORK [SYSROOT_LIBDIR]
 set -u
-bin=$1 arm=$2 qemu=$3 work=$4
+bin=$1 arm=$2 qemu=$3 work=$4 sysroot_lib=${5:-}
 [ -x "$arm/bin/zynqtag-track" ] || { echo "FAIL: $arm/bin/zynqtag-track missing (make armhf)"; exit 1; }
 rm -rf "$work" && mkdir -p "$work" || exit 1
 cam=500,500,319.5,239.5,-0.05,0.01,0,0
@@ -17,8 +17,9 @@ for pose in 0.1,-0.05,0.9,10,-15,20 -0.15,0.1,1.5,-20,10,-40 0.05,0.2,2.1,5,25,7
 done
 args="--source $work/f%d.pgm --camera $cam --tag-size 0.16 --threads 2 --stats 0 -q"
 "$bin/zynqtag-track" $args --json "$work/host.jsonl" || { echo "FAIL: host run"; exit 1; }
-# the multiarch libc (with its own loader) first, the cross toolchain's libstdc++ after it
-LD_LIBRARY_PATH=$arm/lib:/usr/lib/arm-linux-gnueabihf:/usr/arm-linux-gnueabihf/lib \
+# the multiarch libc (with its own loader) first, the cross toolchain's libstdc++ after it,
+# make armhf's sysroot last (libjpeg62-turbo:armhf when multiarch has none)
+LD_LIBRARY_PATH=$arm/lib:/usr/lib/arm-linux-gnueabihf:/usr/arm-linux-gnueabihf/lib:$sysroot_lib \
 	"$qemu" -L / "$arm/bin/zynqtag-track" $args --json "$work/arm.jsonl" || { echo "FAIL: armhf run under qemu-arm"; exit 1; }
 python3 - "$work/host.jsonl" "$work/arm.jsonl" <<'PY'
 import json, sys

@@ -48,20 +48,43 @@ else()
 endif()
 
 # libjpeg-turbo for MJPEG / JPEG cameras (host: pkg-config libjpeg, Debian's
-# libjpeg62-turbo-dev). Without it the library still builds and refuses those
-# formats by name. Only jpeg_gray.cpp sees the define, so the two builds share
-# every other object.
+# libjpeg62-turbo-dev; armhf: libjpeg62-turbo:armhf, from the sysroot or by
+# multiarch, with the host's headers: the -dev packages of two architectures
+# cannot be co-installed, and the one multiarch header, jconfig.h, holds
+# version and feature macros only, so the host's is copied beside the build).
+# Without it the library still builds and refuses those formats by name. Only
+# jpeg_gray.cpp sees the define, so the two builds share every other object.
 option(ZT_JPEG "decode MJPEG / JPEG cameras with libjpeg-turbo when found" ON)
+set(zt_jpeg_found OFF)
 if(ZT_JPEG AND NOT ZT_CROSS_ARMHF)
   pkg_check_modules(LIBJPEG IMPORTED_TARGET libjpeg)
+  if(LIBJPEG_FOUND)
+    target_link_libraries(zynqtag PRIVATE PkgConfig::LIBJPEG)
+    set(ZT_PC_REQUIRES_PRIVATE "${ZT_PC_REQUIRES_PRIVATE} libjpeg" CACHE INTERNAL
+      "pkg-config Requires.private of zynqtag")
+    set(zt_jpeg_found ON)
+    set(zt_jpeg_what "libjpeg-turbo ${LIBJPEG_VERSION}")
+  endif()
+elseif(ZT_JPEG)
+  find_library(ZT_JPEG_LIB NAMES libjpeg.so.62 PATHS
+    ${ZT_ARMHF_SYSROOT}/usr/lib/arm-linux-gnueabihf /usr/lib/arm-linux-gnueabihf
+    NO_CMAKE_FIND_ROOT_PATH NO_DEFAULT_PATH)
+  find_path(ZT_JPEG_INCLUDE jpeglib.h PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH NO_DEFAULT_PATH)
+  file(GLOB zt_jconfig /usr/include/*-linux-gnu*/jconfig.h)
+  if(ZT_JPEG_LIB AND ZT_JPEG_INCLUDE AND zt_jconfig)
+    list(GET zt_jconfig 0 zt_jconfig)
+    configure_file(${zt_jconfig} ${CMAKE_CURRENT_BINARY_DIR}/jpeg-armhf/jconfig.h COPYONLY)
+    set_property(SOURCE jpeg_gray.cpp TARGET_DIRECTORY zynqtag APPEND PROPERTY INCLUDE_DIRECTORIES
+      ${CMAKE_CURRENT_BINARY_DIR}/jpeg-armhf)
+    target_link_libraries(zynqtag PRIVATE ${ZT_JPEG_LIB})
+    set(zt_jpeg_found ON)
+    set(zt_jpeg_what "${ZT_JPEG_LIB}")
+  endif()
 endif()
-if(LIBJPEG_FOUND)
-  target_link_libraries(zynqtag PRIVATE PkgConfig::LIBJPEG)
+if(zt_jpeg_found)
   set_property(SOURCE jpeg_gray.cpp TARGET_DIRECTORY zynqtag APPEND PROPERTY COMPILE_DEFINITIONS
     ZT_HAVE_LIBJPEG=1)
-  set(ZT_PC_REQUIRES_PRIVATE "${ZT_PC_REQUIRES_PRIVATE} libjpeg" CACHE INTERNAL
-    "pkg-config Requires.private of zynqtag")
-  message(STATUS "libzynqtag: MJPEG / JPEG cameras through libjpeg-turbo ${LIBJPEG_VERSION}")
+  message(STATUS "libzynqtag: MJPEG / JPEG cameras through ${zt_jpeg_what}")
 else()
   message(STATUS "libzynqtag: no libjpeg-turbo, MJPEG / JPEG cameras refused")
 endif()
