@@ -75,6 +75,11 @@ expect bad_baud "bad_baud.toml: key mavlink: .*baud rate 12345 not one of" 'mavl
 expect bad_extrinsics "bad_extrinsics.toml: key extrinsics: .*R is not a rotation" 'extrinsics = "1,0,0,0,1,0,0,0,2,0,0,0"'
 expect bad_family "bad_family.toml: key family: .*unknown family 'tag99h1'" 'family = ["tag99h1"]'
 expect bad_size "bad_size.toml: key tag-size: .*'-1' is not a positive size" 'tag-size = ["-1"]'
+expect bad_pixel_format "bad_pixel_format.toml: key pixel-format: .*'H264': expected auto, GREY, YUYV, NV12, NV12M, MJPEG or JPEG" 'pixel-format = "H264"'
+# the MJPEG and JPEG names are taken (a file source does not use them)
+for f in MJPEG MJPG JPEG; do
+	if "$bin/zynqtag-track" --config good.toml --pixel-format $f --json pf.jsonl -q 2>pf.err && [ "$(lt pf.jsonl)" = 3 ]; then ok; else bad "--pixel-format $f: $(cat pf.err)"; fi
+done
 "$bin/zynqtag-track" --config missing.toml -q >/dev/null 2>missing.err
 if [ $? = 2 ] && grep -q "missing.toml" missing.err; then ok; else bad "a missing file: $(cat missing.err)"; fi
 
