@@ -174,6 +174,39 @@ TEST(JpegGray, CameraSubsamplingsMatchOpenCv) {
 }
 #endif
 
+// Many UVC cameras send MJPEG without Huffman tables (the AVI1 convention:
+// the decoder is to use the standard ones of JPEG's Annex K); libjpeg-turbo
+// supplies them. A frame encoded with the standard tables, its DHT segments
+// taken out, decodes to the same pixels.
+TEST(JpegGray, MjpegWithoutHuffmanTables) {
+    if (!zt::JpegGrayDecoder::available())
+        GTEST_SKIP() << "built without libjpeg-turbo";
+    const auto files = real_jpegs();
+    ASSERT_FALSE(files.empty());
+    std::vector<uint8_t> jpg;  // OpenCV encodes with the standard tables (no optimize_coding)
+    ASSERT_TRUE(cv::imencode(".jpg", cv::imread(files.front(), cv::IMREAD_COLOR), jpg,
+                             {cv::IMWRITE_JPEG_QUALITY, 80}));
+    std::vector<uint8_t> mjpeg(jpg.begin(), jpg.begin() + 2);  // SOI
+    std::size_t p = 2;
+    int dropped = 0;
+    while (p + 4 <= jpg.size() && jpg[p] == 0xff && jpg[p + 1] != 0xda) {
+        const std::size_t len = 2u + (jpg[p + 2] << 8 | jpg[p + 3]);
+        if (jpg[p + 1] == 0xc4)
+            ++dropped;
+        else
+            mjpeg.insert(mjpeg.end(), jpg.begin() + static_cast<long>(p),
+                         jpg.begin() + static_cast<long>(p + len));
+        p += len;
+    }
+    mjpeg.insert(mjpeg.end(), jpg.begin() + static_cast<long>(p), jpg.end());  // SOS to EOI
+    ASSERT_GT(dropped, 0);
+    zt::JpegGrayDecoder dec;
+    zt::Image<uint8_t> img;
+    const cv::Mat want = decode(dec, jpg, img).clone();
+    ASSERT_TRUE(dec.decode(mjpeg.data(), mjpeg.size(), img.view())) << dec.reason();
+    EXPECT_EQ(cv::countNonZero(to_mat(img) != want), 0);
+}
+
 // Truncated (UVC drops the tail of a frame when the USB bus is busy) and
 // bit-flipped frames are refused with a reason, and the next good frame
 // decodes as before.

@@ -6,6 +6,7 @@
 #   gray_raw  --gray-raw WxH and the raw bytes  zt::read_gray_raw
 #   c_api     the C API's argument checks       zynqtag.h on the CPU backend
 #   detect    images and planes                 zt::Detector
+#   jpeg      camera MJPEG / JPEG frames        zt::JpegGrayDecoder
 # Each runs a fixed number of inputs (-runs) from its committed seed corpus
 # (corpus/<target>/) with a fixed seed, so the result does not depend on the
 # machine's speed. Host only.
@@ -15,7 +16,7 @@
 # (-DZT_FUZZ=ON, cmake/sanitize.cmake: libFuzzer + ASan + UBSan); the fuzz.*
 # tests need it (a ctest fixture). Without clang every fuzz test is reported
 # as skipped (exit 77).
-set(zt_fuzz_targets calib bundle camera gray_raw c_api detect)
+set(zt_fuzz_targets calib bundle camera gray_raw c_api detect jpeg)
 
 if(ZT_FUZZ)
   # ---- inside the fuzz build: the targets themselves
@@ -41,6 +42,8 @@ set(zt_fuzz_runs_gray_raw 5000)
 set(zt_fuzz_runs_c_api 1000)
 set(zt_fuzz_runs_detect 1000)
 set(zt_fuzz_max_len_detect 16400)  # the 128x128 tag seeds
+set(zt_fuzz_runs_jpeg 20000)
+set(zt_fuzz_max_len_jpeg 2048)  # the 64x48 seeds (colour, gray, truncated)
 
 find_program(ZT_CLANGXX NAMES clang++ clang++-14)
 find_program(ZT_CLANG NAMES clang clang-14)
