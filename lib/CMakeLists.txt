@@ -7,7 +7,13 @@ target_include_directories(zynqtag PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(zynqtag PUBLIC zt_shared PRIVATE zt_warnings)
-set_target_properties(zynqtag PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+# Only what the public headers mark ZT_EXPORT (zynqtag/export.h) is exported:
+# the internals stay out of the ABI, so they can change without a new SONAME.
+set_target_properties(zynqtag PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
+  C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zynqtag.map)
+# ... and no instantiation of libstdc++'s templates (zynqtag.map says why).
+target_link_options(zynqtag PRIVATE "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/zynqtag.map")
 
 foreach(part planes accel detect pose install)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${part}/CMakeLists.txt)

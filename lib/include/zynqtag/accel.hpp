@@ -27,15 +27,16 @@
 #include <optional>
 #include <string>
 
+#include <zynqtag/export.h>
 #include <zynqtag/pixel.h>
 #include <zynqtag/image.hpp>
 
 namespace zt {
 
 enum class BackendKind { Auto, V4l2, Cpu };
-const char* to_string(BackendKind kind);
+ZT_EXPORT const char* to_string(BackendKind kind);
 // "auto", "v4l2", "cpu"; throws InvalidArgument otherwise.
-BackendKind backend_from_string(const std::string& name);
+ZT_EXPORT BackendKind backend_from_string(const std::string& name);
 
 // Which planes to compute (bit mask).
 enum PlaneBits : unsigned {
@@ -46,7 +47,7 @@ enum PlaneBits : unsigned {
     kPlanesAll = kPlaneBlur | kPlaneMag | kPlaneTheta,
 };
 
-struct AccelConfig {
+struct ZT_EXPORT AccelConfig {
     BackendKind backend = BackendKind::Auto;
     // V4L2: "/dev/videoN"; empty: the first video node whose driver is
     // "zynqtag" (sysfs name, confirmed by VIDIOC_QUERYCAP).
@@ -71,7 +72,7 @@ struct AccelConfig {
 
 // A frame held in a dmabuf. The fd is not owned; it must stay open until the
 // frame has been dequeued.
-struct DmabufFrame {
+struct ZT_EXPORT DmabufFrame {
     int fd = -1;
     std::size_t offset = 0;     // of the first pixel
     std::ptrdiff_t stride = 0;  // bytes per line
@@ -79,7 +80,7 @@ struct DmabufFrame {
     int height = 0;
 };
 
-struct AccelStats {
+struct ZT_EXPORT AccelStats {
     uint64_t frames = 0;            // completed frames
     uint64_t copied_inputs = 0;     // memory frames copied into the accelerator's buffers
     uint64_t zero_copy_inputs = 0;  // dmabufs used by the device (or CPU) in place
@@ -100,7 +101,7 @@ class Backend;
 // is destroyed or release()d. Its plane views and fds are valid until then,
 // even if the Accelerator itself is destroyed first (the Output keeps the
 // backend alive).
-class Output {
+class ZT_EXPORT Output {
   public:
     Output() = default;
     Output(Output&& o) noexcept;
@@ -132,7 +133,7 @@ class Output {
     int fds_[3] = {-1, -1, -1};
 };
 
-class Accelerator {
+class ZT_EXPORT Accelerator {
   public:
     // Opens the backend the config asks for. Auto takes the zynqtag device
     // when it is there and opens, else the CPU; description() says which and
@@ -178,7 +179,8 @@ class Accelerator {
     AccelStats stats() const;
 
   private:
-    explicit Accelerator(std::shared_ptr<detail::Backend> backend);
+    // Only open() makes one (ZT_LOCAL: its signature names a library internal).
+    ZT_LOCAL explicit Accelerator(std::shared_ptr<detail::Backend> backend);
     std::shared_ptr<detail::Backend> backend_;
 };
 

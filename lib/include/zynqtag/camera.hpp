@@ -12,12 +12,14 @@
 
 #include <string>
 
+#include <zynqtag/export.h>
+
 namespace zt {
 
 // Add to an OpenCV-convention pixel coordinate to get apriltag 3's.
 constexpr double kApriltagPixelOffset = 0.5;
 
-struct Distortion {
+struct ZT_EXPORT Distortion {
     enum class Model {
         RadialTangential,  // OpenCV's default, ROS "plumb_bob": k1, k2, p1, p2, k3
         Equidistant,       // cv::fisheye, ROS "equidistant": theta_d = theta (1 + k1 theta^2
@@ -33,7 +35,7 @@ struct Distortion {
     static const char* name(Model m);  // "plumb_bob", "equidistant"
 };
 
-struct CameraModel {
+struct ZT_EXPORT CameraModel {
     double fx = 0, fy = 0;  // focal lengths, pixels
     double cx = 0, cy = 0;  // principal point, pixels (OpenCV convention)
     Distortion dist;
@@ -71,8 +73,8 @@ struct CameraModel {
 // image_geometry does: K divided by the binning after the roi offset), and
 // width/height become that size. Throws IoError when the file cannot be read
 // and InvalidArgument when it is not a usable calibration.
-CameraModel read_opencv_calibration(const std::string& path);
+ZT_EXPORT CameraModel read_opencv_calibration(const std::string& path);
 // The same from the file's text; `name` is used in messages.
-CameraModel parse_opencv_calibration(const std::string& text, const std::string& name);
+ZT_EXPORT CameraModel parse_opencv_calibration(const std::string& text, const std::string& name);
 
 }  // namespace zt

@@ -17,12 +17,13 @@
 #include <string>
 #include <vector>
 
+#include <zynqtag/export.h>
 #include <zynqtag/accel.hpp>
 #include <zynqtag/image.hpp>
 
 namespace zt {
 
-struct CaptureConfig {
+struct ZT_EXPORT CaptureConfig {
     std::string device;  // "/dev/videoN"; empty: the first video capture node
     int width = 640;
     int height = 480;
@@ -34,7 +35,7 @@ struct CaptureConfig {
     int timeout_ms = 2000;
 };
 
-struct CaptureFrame {
+struct ZT_EXPORT CaptureFrame {
     int index = -1;  // camera buffer index
     uint32_t sequence = 0;
     // The buffer's timestamp (VIDIOC_DQBUF), microseconds: CLOCK_MONOTONIC when
@@ -49,7 +50,7 @@ struct CaptureFrame {
 
 // One format of a capture device and the frame sizes it lists for it
 // (VIDIOC_ENUM_FMT, VIDIOC_ENUM_FRAMESIZES).
-struct CaptureOffer {
+struct ZT_EXPORT CaptureOffer {
     struct Sizes {  // a discrete size has min == max
         int min_w = 0, max_w = 0, step_w = 1;
         int min_h = 0, max_h = 0, step_h = 1;
@@ -71,10 +72,10 @@ struct CaptureChoice {
 // the first of GREY, NV12, NV12M, YUYV offered at that size, else MJPEG or
 // JPEG at that size (when this build decodes JPEG), else the first raw format
 // offered at all (the camera then says which sizes it takes).
-CaptureChoice choose_capture_format(const std::vector<CaptureOffer>& offers, int width, int height,
+ZT_EXPORT CaptureChoice choose_capture_format(const std::vector<CaptureOffer>& offers, int width, int height,
                                     uint32_t asked = 0);
 
-class CaptureSource {
+class ZT_EXPORT CaptureSource {
   public:
     explicit CaptureSource(const CaptureConfig& config);
     ~CaptureSource();

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <zynqtag/export.h>
 #include <zynqtag/pixel.h>
 #include <zynqtag/image.hpp>
 
@@ -14,11 +15,11 @@ namespace zt {
 
 // Blur coefficients for a sigma in pixels (0 = no blur), as the driver and
 // the core use them. Throws InvalidArgument outside 0..2.0.
-zt_blur_coefs blur_coefs_for_sigma(double sigma);
+ZT_EXPORT zt_blur_coefs blur_coefs_for_sigma(double sigma);
 
 // Throws InvalidArgument unless pixel.h's datapath is defined for the set
 // (zt_blur_coefs_valid), as the FPGA core refuses other sets.
-void check_blur_coefs(const zt_blur_coefs& k);
+ZT_EXPORT void check_blur_coefs(const zt_blur_coefs& k);
 
 // Frame sizes of the CPU path (these planes and zt::Detector): from
 // ZT_MIN_WIDTH x ZT_MIN_HEIGHT (16 x 16, the blur window's frame) up to
@@ -31,28 +32,29 @@ constexpr int kCpuMaxSide = 65535;
 constexpr long long kCpuMaxPixels = 1LL << 28;
 
 // Throws InvalidArgument unless the size is within the CPU path's limits.
-void check_cpu_frame_size(int width, int height);
+ZT_EXPORT void check_cpu_frame_size(int width, int height);
 
 // Throws InvalidArgument unless the frame and every non-empty output plane
 // have the same size within the CPU path's limits and strides that hold a line.
-void check_planes_args(const GrayView& in, const PlanesOut& out);
+ZT_EXPORT void check_planes_args(const GrayView& in, const PlanesOut& out);
 
 // "WxH" (e.g. --gray-raw 640x480): decimal sizes within the CPU path's limits
 // (check_cpu_frame_size), nothing else. Throws InvalidArgument.
-void parse_frame_size(const std::string& spec, int& width, int& height);
+ZT_EXPORT void parse_frame_size(const std::string& spec, int& width, int& height);
 
 // A raw 8-bit gray frame of `size` ("WxH", as parse_frame_size) from the first
 // W*H bytes of `in` (further bytes are left unread). Throws InvalidArgument for
 // the size and IoError, naming `name`, when `in` ends sooner.
-Image<uint8_t> read_gray_raw(std::istream& in, const std::string& size, const std::string& name);
+ZT_EXPORT Image<uint8_t> read_gray_raw(std::istream& in, const std::string& size,
+                                       const std::string& name);
 
 // The plain reference: reads like docs/pixel-pipeline.md, one pixel at a time.
-void planes_reference(const GrayView& in, const zt_blur_coefs& k, const PlanesOut& out);
+ZT_EXPORT void planes_reference(const GrayView& in, const zt_blur_coefs& k, const PlanesOut& out);
 
 // The optimized backend: same result to the bit. Holds its scratch lines, so
 // after the first frame of a given width it makes no heap allocation. One
 // object per thread; compute_rows lets a worker pool split a frame in bands.
-class CpuPlanes {
+class ZT_EXPORT CpuPlanes {
   public:
     void compute(const GrayView& in, const zt_blur_coefs& k, const PlanesOut& out);
     // Rows [y0, y1) of the output; the caller checks the arguments once.

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include <zynqtag/export.h>
 #include <zynqtag/family.hpp>
 #include <zynqtag/image.hpp>
 
@@ -35,7 +36,7 @@ namespace zt {
 // each translation. "Q9.4 magnitude" = round(sqrt(gx^2+gy^2)) with gx the
 // central difference of the Q8.4 blurred image: 16 units = 1 gray level of
 // central difference. Angles are binary: 65536 = 2 pi.
-struct DetectorParams {
+struct ZT_EXPORT DetectorParams {
     // Blur sigma of the segmentation planes, in pixels (the original segSigma).
     // Used when the detector computes the planes itself; the FPGA has it as a
     // control. 0..2.
@@ -124,7 +125,7 @@ struct DetectorParams {
     bool debug = false;
 };
 
-struct Detection {
+struct ZT_EXPORT Detection {
     const char* family = nullptr;  // TagFamily::name, lives as long as the Detector
     int id = -1;
     int hamming = 0;   // bits corrected
@@ -138,7 +139,7 @@ struct Detection {
 };
 
 // Per-frame statistics, as apriltag 3's timeprofile: one entry per stage.
-struct DetectorStats {
+struct ZT_EXPORT DetectorStats {
     static constexpr int kStages = 10;
     static const char* const kStageNames[kStages];  // "planes", "edges", ...
     double stage_ms[kStages] = {};
@@ -156,7 +157,7 @@ struct DetectorStats {
     size_t memory_bytes = 0;
 };
 
-class Detector {
+class ZT_EXPORT Detector {
   public:
     // Families by name, as family_names() lists them.
     explicit Detector(const std::vector<std::string>& families = {"tag36h11"},

@@ -18,11 +18,12 @@
 #include <string>
 #include <vector>
 
+#include <zynqtag/export.h>
 #include <zynqtag/unique_fd.hpp>
 
 namespace zt {
 
-struct DmabufBuffer {
+struct ZT_EXPORT DmabufBuffer {
     UniqueFD fd;
     std::size_t size = 0;       // bytes
     int width = 0;              // pixels
@@ -30,7 +31,7 @@ struct DmabufBuffer {
     std::ptrdiff_t stride = 0;  // bytes per line
 };
 
-class DmabufAllocator {
+class ZT_EXPORT DmabufAllocator {
   public:
     virtual ~DmabufAllocator() = default;
     // A width x height buffer of bytes_per_pixel (1 or 2) with the stride the
@@ -40,7 +41,7 @@ class DmabufAllocator {
 };
 
 // DRM dumb buffers (DRM_IOCTL_MODE_CREATE_DUMB) exported with PRIME.
-class DrmDumbAllocator : public DmabufAllocator {
+class ZT_EXPORT DrmDumbAllocator : public DmabufAllocator {
   public:
     // path: a DRM node ("/dev/dri/card0"); empty: the first card whose driver
     // is `driver` (default "vgem"). Throws DeviceError when there is none.
@@ -57,7 +58,7 @@ class DrmDumbAllocator : public DmabufAllocator {
 };
 
 // A dma-buf heap: /dev/dma_heap/<heap>.
-class DmaHeapAllocator : public DmabufAllocator {
+class ZT_EXPORT DmaHeapAllocator : public DmabufAllocator {
   public:
     explicit DmaHeapAllocator(const std::string& heap = "system");
     DmabufBuffer allocate(int width, int height, int bytes_per_pixel) override;
@@ -72,7 +73,7 @@ class DmaHeapAllocator : public DmabufAllocator {
 
 // A CPU mapping of a whole dmabuf (does not own the fd; the mapping keeps the
 // buffer alive until unmapped).
-class DmabufMap {
+class ZT_EXPORT DmabufMap {
   public:
     enum Access : unsigned { kRead = 1, kWrite = 2, kReadWrite = 3 };
 
@@ -102,7 +103,7 @@ class DmabufMap {
 };
 
 // begin() on construction, end() on destruction.
-class DmabufAccess {
+class ZT_EXPORT DmabufAccess {
   public:
     DmabufAccess(const DmabufMap& map, DmabufMap::Access access) : map_(map), access_(access) {
         map_.begin(access_);
@@ -118,6 +119,6 @@ class DmabufAccess {
 
 // Size of a dmabuf (lseek SEEK_END); throws DeviceError naming fd and errno
 // when fd is closed or not seekable.
-std::size_t dmabuf_size(int fd);
+ZT_EXPORT std::size_t dmabuf_size(int fd);
 
 }  // namespace zt

@@ -6,9 +6,11 @@
 #include <stdexcept>
 #include <string>
 
+#include <zynqtag/export.h>
+
 namespace zt {
 
-class Error : public std::runtime_error {
+class ZT_EXPORT Error : public std::runtime_error {
   public:
     explicit Error(const std::string& what, int err = 0) : std::runtime_error(what), errno_(err) {}
     int error_code() const noexcept { return errno_; }  // errno, or 0
@@ -18,26 +20,26 @@ class Error : public std::runtime_error {
 };
 
 // The caller passed something the library or device cannot take.
-class InvalidArgument : public Error {
+class ZT_EXPORT InvalidArgument : public Error {
   public:
     using Error::Error;
 };
 
 // A system call or ioctl on a device failed.
-class DeviceError : public Error {
+class ZT_EXPORT DeviceError : public Error {
   public:
     // "/dev/video0: VIDIOC_QBUF: Invalid argument"
     DeviceError(const std::string& device, const std::string& op, int err);
 };
 
 // A file could not be read or written.
-class IoError : public Error {
+class ZT_EXPORT IoError : public Error {
   public:
     using Error::Error;
 };
 
 // A wait ran out of time (pipelined dequeue, device completion).
-class Timeout : public Error {
+class ZT_EXPORT Timeout : public Error {
   public:
     using Error::Error;
 };

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <zynqtag/export.h>
+
 extern "C" {
 struct apriltag_family;  // libapriltag's apriltag_family_t
 }
@@ -16,7 +18,7 @@ namespace zt {
 // (bit_x[i], bit_y[i]), in cells from the top-left corner of the quad that
 // the detector finds (the border); cells outside the border have negative
 // or >= width_at_border coordinates (tagStandard41h12, tagCircle21h7, ...).
-struct TagFamily {
+struct ZT_EXPORT TagFamily {
     std::string name;              // "tag36h11"
     int nbits = 0;                 // bits per code
     int min_hamming = 0;           // minimum distance between two codes (the "h11")
@@ -29,14 +31,14 @@ struct TagFamily {
 };
 
 // Names of every family libapriltag ships, tag36h11 first.
-const std::vector<std::string>& family_names();
+ZT_EXPORT const std::vector<std::string>& family_names();
 
 // The family of that name; throws InvalidArgument naming the known ones.
-TagFamily load_family(const std::string& name);
+ZT_EXPORT TagFamily load_family(const std::string& name);
 
 // libapriltag's own family object of that name (tag36h11_create(), ...),
 // created on first use and kept until the process exits; for tools and tests
 // that render tags or call libapriltag. Thread-safe. Throws InvalidArgument.
-apriltag_family* apriltag_family_of(const std::string& name);
+ZT_EXPORT apriltag_family* apriltag_family_of(const std::string& name);
 
 }  // namespace zt

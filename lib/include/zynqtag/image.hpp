@@ -8,6 +8,8 @@
 #include <memory>
 #include <new>
 
+#include <zynqtag/export.h>
+
 namespace zt {
 
 // A non-owning view of one plane of W x H pixels of type T.
@@ -35,14 +37,14 @@ using ConstPlane16 = PlaneView<const uint16_t>;
 
 // Where the pixel front writes its planes. A plane whose data is null is not
 // computed (as the core's plane-enable register does).
-struct PlanesOut {
+struct ZT_EXPORT PlanesOut {
     Plane8 blur;    // blurred image, 8 bits
     Plane16 mag;    // gradient magnitude, Q9.4
     Plane16 theta;  // gradient direction, 65536 == 2 pi
 };
 
 // What the detector reads.
-struct PlanesIn {
+struct ZT_EXPORT PlanesIn {
     PlaneView<const uint8_t> blur;
     ConstPlane16 mag;
     ConstPlane16 theta;
@@ -100,7 +102,7 @@ class Image {
 };
 
 // The three planes of one frame, owned.
-struct PlaneSet {
+struct ZT_EXPORT PlaneSet {
     Image<uint8_t> blur;
     Image<uint16_t> mag;
     Image<uint16_t> theta;

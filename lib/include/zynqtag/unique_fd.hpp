@@ -6,9 +6,11 @@
 
 #include <memory>
 
+#include <zynqtag/export.h>
+
 namespace zt {
 
-class UniqueFD {
+class ZT_EXPORT UniqueFD {
   public:
     UniqueFD() = default;
     explicit UniqueFD(int fd) noexcept : fd_(fd) {}
@@ -36,7 +38,7 @@ class UniqueFD {
     int fd_ = -1;
 };
 
-class SharedFD {
+class ZT_EXPORT SharedFD {
   public:
     SharedFD() = default;
     explicit SharedFD(UniqueFD fd);

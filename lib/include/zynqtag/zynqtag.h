@@ -26,6 +26,8 @@
 #include <stdint.h>
 #include <string.h>
 
+#include <zynqtag/export.h>
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -122,31 +124,32 @@ static inline void zt_accel_stats_init(zt_accel_stats* s) {
     s->struct_size = sizeof *s;
 }
 
-zt_status zt_accel_open(const zt_accel_config* config, zt_accel** accel);
-void zt_accel_close(zt_accel* accel); /* releases outputs still held */
+ZT_EXPORT zt_status zt_accel_open(const zt_accel_config* config, zt_accel** accel);
+ZT_EXPORT void zt_accel_close(zt_accel* accel); /* releases outputs still held */
 /* Which backend runs and why (valid until close). */
-const char* zt_accel_description(const zt_accel* accel);
-zt_backend zt_accel_backend(const zt_accel* accel);
+ZT_EXPORT const char* zt_accel_description(const zt_accel* accel);
+ZT_EXPORT zt_backend zt_accel_backend(const zt_accel* accel);
 
 /* Synchronous: one frame in (stride in bytes), planes out. */
-zt_status zt_accel_process(zt_accel* accel, const uint8_t* frame, ptrdiff_t stride,
-                           const zt_planes_out* out);
+ZT_EXPORT zt_status zt_accel_process(zt_accel* accel, const uint8_t* frame, ptrdiff_t stride,
+                                     const zt_planes_out* out);
 
 /* Pipelined. A memory frame is copied before return; a dmabuf must stay
  * valid until its output is dequeued. */
-zt_status zt_accel_queue(zt_accel* accel, const uint8_t* frame, ptrdiff_t stride, uint64_t cookie);
-zt_status zt_accel_queue_dmabuf(zt_accel* accel, int fd, size_t offset, ptrdiff_t stride,
-                                uint64_t cookie);
+ZT_EXPORT zt_status zt_accel_queue(zt_accel* accel, const uint8_t* frame, ptrdiff_t stride,
+                                   uint64_t cookie);
+ZT_EXPORT zt_status zt_accel_queue_dmabuf(zt_accel* accel, int fd, size_t offset, ptrdiff_t stride,
+                                          uint64_t cookie);
 /* ZT_ERR_TIMEOUT when no frame is done within timeout_ms (0: poll, <0: the
  * config's timeout); *out stays valid until zt_output_release. */
-zt_status zt_accel_dequeue(zt_accel* accel, int timeout_ms, zt_output** out);
-int zt_accel_poll_fd(const zt_accel* accel); /* POLLIN: dequeue may succeed */
-zt_status zt_accel_stats_get(const zt_accel* accel, zt_accel_stats* stats);
+ZT_EXPORT zt_status zt_accel_dequeue(zt_accel* accel, int timeout_ms, zt_output** out);
+ZT_EXPORT int zt_accel_poll_fd(const zt_accel* accel); /* POLLIN: dequeue may succeed */
+ZT_EXPORT zt_status zt_accel_stats_get(const zt_accel* accel, zt_accel_stats* stats);
 
-zt_status zt_output_planes(const zt_output* out, zt_planes* planes);
-int zt_output_fd(const zt_output* out, unsigned plane); /* dmabuf fd or -1 */
-uint64_t zt_output_cookie(const zt_output* out);
-void zt_output_release(zt_output* out);
+ZT_EXPORT zt_status zt_output_planes(const zt_output* out, zt_planes* planes);
+ZT_EXPORT int zt_output_fd(const zt_output* out, unsigned plane); /* dmabuf fd or -1 */
+ZT_EXPORT uint64_t zt_output_cookie(const zt_output* out);
+ZT_EXPORT void zt_output_release(zt_output* out);
 
 /* ---- Detection ------------------------------------------------------------
  *
@@ -192,19 +195,20 @@ static inline void zt_detector_config_init(zt_detector_config* c) {
     c->decode_sharpening = 0.25;
     c->min_margin = 0;
 }
-zt_status zt_detector_create(const zt_detector_config* config, zt_detector** detector);
-void zt_detector_destroy(zt_detector* detector);
+ZT_EXPORT zt_status zt_detector_create(const zt_detector_config* config, zt_detector** detector);
+ZT_EXPORT void zt_detector_destroy(zt_detector* detector);
 /* Detects on an 8-bit gray frame (the CPU makes the planes); *count detections. */
-zt_status zt_detector_detect(zt_detector* d, const uint8_t* gray, int width, int height,
-                             ptrdiff_t stride, int* count);
+ZT_EXPORT zt_status zt_detector_detect(zt_detector* d, const uint8_t* gray, int width, int height,
+                                       ptrdiff_t stride, int* count);
 /* Detects on planes made elsewhere (zt_output_planes of the accelerator);
  * gray (may be NULL: the blurred plane is used) is the frame they came from.
  * mag and theta must be present. */
-zt_status zt_detector_detect_planes(zt_detector* d, const uint8_t* gray, ptrdiff_t gray_stride,
-                                    const zt_planes* planes, int* count);
+ZT_EXPORT zt_status zt_detector_detect_planes(zt_detector* d, const uint8_t* gray,
+                                              ptrdiff_t gray_stride, const zt_planes* planes,
+                                              int* count);
 /* Detection i of the last call (NULL when out of range); borrowed until the
  * next detect or destroy. */
-const zt_detection* zt_detector_get(const zt_detector* d, int i);
+ZT_EXPORT const zt_detection* zt_detector_get(const zt_detector* d, int i);
 
 /* ---- Pose ---------------------------------------------------------------------
  *
@@ -241,23 +245,23 @@ static inline void zt_pose_init(zt_pose* p) {
     p->struct_size = sizeof *p;
 }
 /* A square tag of tag_size metres (across the black border). */
-zt_status zt_pose_estimate(const zt_camera* camera, const zt_detection* detection, double tag_size,
-                           zt_pose* pose);
+ZT_EXPORT zt_status zt_pose_estimate(const zt_camera* camera, const zt_detection* detection,
+                                     double tag_size, zt_pose* pose);
 /* Bundle layout (pose.hpp): one tag per line, FAMILY ID SIZE X Y Z [RX RY RZ]. */
-zt_status zt_bundle_load(const char* path, zt_bundle** bundle);
-zt_status zt_bundle_parse(const char* text, zt_bundle** bundle);
-void zt_bundle_destroy(zt_bundle* bundle);
+ZT_EXPORT zt_status zt_bundle_load(const char* path, zt_bundle** bundle);
+ZT_EXPORT zt_status zt_bundle_parse(const char* text, zt_bundle** bundle);
+ZT_EXPORT void zt_bundle_destroy(zt_bundle* bundle);
 /* One pose of the bundle frame from every detection of its tags among the n
  * given; *tags_used (may be NULL) says how many. ZT_ERR_INVALID when none is
  * in the bundle. */
-zt_status zt_pose_estimate_bundle(const zt_camera* camera, const zt_bundle* bundle,
-                                  const zt_detection* const* detections, int n, zt_pose* pose,
-                                  int* tags_used);
+ZT_EXPORT zt_status zt_pose_estimate_bundle(const zt_camera* camera, const zt_bundle* bundle,
+                                            const zt_detection* const* detections, int n,
+                                            zt_pose* pose, int* tags_used);
 
 /* The last error of this thread: message and errno (0 if none). */
-const char* zt_last_error(void);
-int zt_last_errno(void);
-const char* zt_status_str(zt_status status);
+ZT_EXPORT const char* zt_last_error(void);
+ZT_EXPORT int zt_last_errno(void);
+ZT_EXPORT const char* zt_status_str(zt_status status);
 
 #ifdef __cplusplus
 }
