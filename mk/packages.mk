@@ -13,4 +13,12 @@ ZT_ABI_BASELINE := lib/abi/libzynqtag.so.0.abi
 lib-only:
 	@tests/install/lib_only_build.sh $(CURDIR) $(CURDIR)/$(LIB_ONLY_BUILD) $(JOBS)
 
-TEST_STEPS += lib-only
+# Both on lib-only's tree (incremental): the library as it is packaged, with
+# neither the tools nor the tests, and the DWARF abidw reads.
+abi-check: lib-only
+	@tests/install/abi_check.sh check $(CURDIR) $(CURDIR)/$(LIB_ONLY_BUILD) $(ZT_ABI_BASELINE)
+
+abi-update: lib-only
+	@tests/install/abi_check.sh update $(CURDIR) $(CURDIR)/$(LIB_ONLY_BUILD) $(ZT_ABI_BASELINE)
+
+TEST_STEPS += lib-only abi-check

@@ -33,7 +33,7 @@ for i in "${!names[@]}"; do
 	printf '  %-22s %-14s %5ss\n' "${names[$i]}" "${verdicts[$i]}" "${times[$i]}"
 done
 # the steps' own one-line verdicts, where they print one
-grep -h -E '^(vm-test [0-9a-z.]+ \(|kernel-check: |dtbs-check: [0-9]+/|sanitize: |fuzz: |a9-model: )' \
+grep -h -E '^(vm-test [0-9a-z.]+ \(|kernel-check: |dtbs-check: [0-9]+/|sanitize: |fuzz: |a9-model: |abi-check: )' \
 	"$logs"/*.log 2>/dev/null | sed 's/^/  /'
 if [ "$failed" -eq 0 ]; then
 	echo "make test: all ${#names[@]} steps passed"

@@ -25,6 +25,8 @@ DEMO_PACKAGES=(
 TEST_PACKAGES=(
   # host tests
   clang-format git libgtest-dev
+  # make abi-check: the library's ABI against lib/abi/ (abidw, abidiff)
+  abigail-tools
   # zynqtag-detect's GStreamer pipeline input in the tests (videotestsrc, appsink)
   gstreamer1.0-plugins-base
   # fuzzing (libFuzzer, clang's ASan + UBSan)
