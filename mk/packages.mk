@@ -8,7 +8,7 @@
 LIB_ONLY_BUILD ?= $(BUILD)/lib-only
 ZT_ABI_BASELINE := lib/abi/libzynqtag.so.0.abi
 
-.PHONY: lib-only abi-check abi-update
+.PHONY: lib-only abi-check abi-update deb
 
 lib-only:
 	@tests/install/lib_only_build.sh $(CURDIR) $(CURDIR)/$(LIB_ONLY_BUILD) $(JOBS)
@@ -22,3 +22,10 @@ abi-update: lib-only
 	@tests/install/abi_check.sh update $(CURDIR) $(CURDIR)/$(LIB_ONLY_BUILD) $(ZT_ABI_BASELINE)
 
 TEST_STEPS += lib-only abi-check
+
+# Not a make test step: its packages come from scripts/setup.sh's deb profile.
+# DEB_ARCHS=amd64 builds the host's packages alone.
+DEB_ARCHS ?= $(shell dpkg --print-architecture) armhf
+deb:
+	@scripts/setup.sh deb
+	@JOBS=$(JOBS) scripts/deb.sh $(BUILD)/deb $(DEB_ARCHS)

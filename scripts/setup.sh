@@ -6,11 +6,13 @@
 # programs, with `apt-get download` (tests/vm/pins.txt; nothing installed).
 set -euo pipefail
 
-# One list, one place, in two profiles:
+# One list, one place, in three profiles:
 #   scripts/setup.sh demo    what `make demo` needs: the host build of the library
 #                            and programs (OpenCV, libapriltag, Eigen)
 #   scripts/setup.sh test    (the default) the demo's packages and everything
 #                            `make test` runs: tests, cross builds, kernel, VM, HLS, DT
+#   scripts/setup.sh deb     the demo's packages and what `make deb` needs (not a
+#                            make test step, so make test does not install these)
 profile=${1:-test}
 DEMO_PACKAGES=(
   build-essential cmake pkg-config
@@ -64,10 +66,22 @@ TEST_PACKAGES=(
   # serial pseudo-terminal pair)
   nodejs ca-certificates socat
 )
+DEB_PACKAGES=(
+  # dpkg-buildpackage of debian/ (debhelper-compat 13, dh-sequence-dkms), lintian
+  dpkg-dev debhelper dh-dkms lintian
+  # the armhf library package (dpkg-buildpackage -a armhf, profile
+  # pkg.zynqtag.libonly): cross compilers, and the armhf libraries by multiarch
+  # whose packages dpkg-shlibdeps names in the package's dependencies
+  gcc-arm-linux-gnueabihf g++-arm-linux-gnueabihf
+  libapriltag3:armhf libdrm2:armhf libstdc++6:armhf libgcc-s1:armhf
+  # arm-linux-gnueabihf-pkg-config, which debhelper gives CMake for a cross build
+  pkgconf:armhf
+)
 case "$profile" in
 demo) PACKAGES=("${DEMO_PACKAGES[@]}") ;;
 test) PACKAGES=("${DEMO_PACKAGES[@]}" "${TEST_PACKAGES[@]}") ;;
-*) echo "scripts/setup.sh: unknown profile '$profile' (demo or test)" >&2; exit 2 ;;
+deb) PACKAGES=("${DEMO_PACKAGES[@]}" "${DEB_PACKAGES[@]}") ;;
+*) echo "scripts/setup.sh: unknown profile '$profile' (demo, test or deb)" >&2; exit 2 ;;
 esac
 
 if [ "$(id -u)" -ne 0 ]; then
@@ -75,8 +89,8 @@ if [ "$(id -u)" -ne 0 ]; then
   exit 1
 fi
 
-if [ "$profile" = test ] && ! dpkg --print-foreign-architectures | grep -qx armhf; then
-  echo "setup: adding the armhf architecture (for the VM bench's armhf packages)"
+if [ "$profile" != demo ] && ! dpkg --print-foreign-architectures | grep -qx armhf; then
+  echo "setup: adding the armhf architecture (for the VM bench's and make deb's armhf packages)"
   dpkg --add-architecture armhf
   NEED_UPDATE=1
 fi
@@ -115,7 +129,7 @@ done
   dpkg-query -W -f='${Status}' npm 2>/dev/null | grep -q "install ok installed" || missing+=(npm)
 
 if [ ${#missing[@]} -gt 0 ] || [ -n "${NEED_UPDATE:-}" ] || [ ! -d /var/lib/apt/lists ] ||
-   { [ "$profile" = test ] && [ -z "$(ls /var/lib/apt/lists/*armhf_Packages* 2>/dev/null)" ]; }; then
+   { [ "$profile" != demo ] && [ -z "$(ls /var/lib/apt/lists/*armhf_Packages* 2>/dev/null)" ]; }; then
   echo "setup: apt-get update"
   apt-get update -q
 fi

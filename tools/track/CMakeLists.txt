@@ -15,7 +15,7 @@ if(OpenCV_FOUND AND NOT ZT_CROSS_ARMHF)
   target_link_libraries(zynqtag-track PRIVATE ${OpenCV_LIBS})
   target_include_directories(zynqtag-track SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()
-install(TARGETS zynqtag-track RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+zt_install_program(zynqtag-track "AprilTags from a camera or video to an autopilot (MAVLink 2)")
 
 # the boot service and an example configuration (docs/board.md)
 configure_file(zynqtag-track.service.in ${CMAKE_CURRENT_BINARY_DIR}/zynqtag-track.service @ONLY)
