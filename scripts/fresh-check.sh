@@ -9,6 +9,7 @@
 # Not part of make test. Needs root and the network to the Debian mirror.
 #
 #   scripts/fresh-check.sh [--keep]     (--keep leaves the root for a look)
+#   ZT_FRESH_DEB=1 scripts/fresh-check.sh   then make deb, and the installed packages
 # make fresh-check runs a copy of this script (bash reads a script as it runs,
 # so editing the checkout during the hour-long check would break it).
 set -uo pipefail
@@ -103,10 +104,30 @@ declare -A times codes
 run install-make 'apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends make'
 run make-demo 'cd /root/zynqtag && make demo'
 run make-test 'cd /root/zynqtag && make test'
+steps=(install-make make-demo make-test)
+# ZT_FRESH_DEB=1: the Debian packages too, as a user of them gets them: make
+# deb, apt-get install of the amd64 .debs in the fresh root, then the
+# installed zynqtag-detect (from /usr/bin, on /usr/lib's libzynqtag.so.0) on a
+# scene rendered by the build of make test, where it must find both tags.
+if [ "${ZT_FRESH_DEB:-0}" = 1 ]; then
+	run make-deb 'cd /root/zynqtag && make deb'
+	run deb-install 'cd /root/zynqtag && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends ./build/deb/*.deb'
+	run deb-detect 'set -e; cd /root/zynqtag
+		[ "$(command -v zynqtag-detect)" = /usr/bin/zynqtag-detect ]
+		ldd /usr/bin/zynqtag-detect | grep "libzynqtag.so.0 => /usr/lib/"
+		zynqtag-detect --version
+		build/bin/zynqtag-render -o /tmp/deb-scene.png --size 640x480 --fov 60 \
+			--tag tag36h11,0,0.10,-0.06,0.00,0.50,20,-15,10 \
+			--tag tag36h11,7,0.08,0.09,-0.03,0.60,-10,25,0 --clutter 6 --noise 2 --seed 3
+		zynqtag-detect --json /tmp/deb-scene.png >/tmp/deb-scene.json
+		grep -q "\"id\":0," /tmp/deb-scene.json && grep -q "\"id\":7," /tmp/deb-scene.json
+		echo "installed zynqtag-detect found tags 0 and 7"'
+	steps+=(make-deb deb-install deb-detect)
+fi
 
 echo "fresh-check: HEAD $head, Debian $(cat "$root/etc/debian_version") minbase from $mirror"
 fail=0
-for n in install-make make-demo make-test; do
+for n in "${steps[@]}"; do
 	printf 'fresh-check: %-13s exit %-3s %3dm%02ds\n' "$n" "${codes[$n]}" $((times[$n] / 60)) $((times[$n] % 60))
 	[ "${codes[$n]}" -eq 0 ] || fail=1
 done
