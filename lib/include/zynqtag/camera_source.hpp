@@ -72,8 +72,8 @@ struct CaptureChoice {
 // the first of GREY, NV12, NV12M, YUYV offered at that size, else MJPEG or
 // JPEG at that size (when this build decodes JPEG), else the first raw format
 // offered at all (the camera then says which sizes it takes).
-ZT_EXPORT CaptureChoice choose_capture_format(const std::vector<CaptureOffer>& offers, int width, int height,
-                                    uint32_t asked = 0);
+ZT_EXPORT CaptureChoice choose_capture_format(const std::vector<CaptureOffer>& offers, int width,
+                                              int height, uint32_t asked = 0);
 
 class ZT_EXPORT CaptureSource {
   public:

@@ -19,11 +19,12 @@
 #include <cstdint>
 #include <memory>
 
+#include <zynqtag/export.h>
 #include <zynqtag/image.hpp>
 
 namespace zt {
 
-class JpegGrayDecoder {
+class ZT_EXPORT JpegGrayDecoder {
   public:
     // Throws InvalidArgument when libzynqtag was built without libjpeg-turbo.
     JpegGrayDecoder();
