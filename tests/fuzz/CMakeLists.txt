@@ -34,12 +34,12 @@ if(ZT_CROSS_ARMHF OR ZT_SANITIZE)
 endif()
 
 # inputs per target: a few seconds each on one core of the 2-core CI machine
-# (detect and c_api run whole detections: 1000 inputs take 20 to 25 s there)
+# (detect runs whole detections: 1000 inputs take 5 to 25 s there)
 set(zt_fuzz_runs_calib 30000)
 set(zt_fuzz_runs_bundle 30000)
 set(zt_fuzz_runs_camera 30000)
 set(zt_fuzz_runs_gray_raw 5000)
-set(zt_fuzz_runs_c_api 1000)
+set(zt_fuzz_runs_c_api 5000)
 set(zt_fuzz_runs_detect 1000)
 set(zt_fuzz_max_len_detect 16400)  # the 128x128 tag seeds
 set(zt_fuzz_runs_jpeg 20000)

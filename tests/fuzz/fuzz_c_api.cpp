@@ -23,6 +23,7 @@
 
 #include <zynqtag/pixel.h>
 #include <zynqtag/zynqtag.h>
+#include <zynqtag/cpu_planes.hpp>
 
 namespace {
 
@@ -105,12 +106,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (kind % 16 == 15)
         c.struct_size = kind % 3;
     const uint8_t wb = in.byte(), hb = in.byte();
-    // small frames keep each input fast; any int16 size that would be valid
-    // is folded back into the small range (large valid frames are slow, not
-    // different)
+    // Small frames keep each input fast: a size the CPU backend takes is
+    // folded back into the small range (large valid frames are slow, not
+    // different), and an int16 above 2048 becomes a side just past the
+    // backend's limit (zt::kCpuMaxSide), so that check is fuzzed without a
+    // large frame. Too small and negative sizes are kept as they come.
     auto dim = [&](uint8_t b, int mod) {
         int v = b < 250 ? b : in.i16();
-        if (v >= ZT_MIN_WIDTH && (b < 250 || v <= 2048))
+        if (b >= 250 && v > 2048)
+            return zt::kCpuMaxSide + 1 + v % 1000;
+        if (v >= ZT_MIN_WIDTH)
             v = 16 + v % mod;
         return v;
     };
