@@ -112,9 +112,11 @@ steps=(install-make make-demo make-test)
 if [ "${ZT_FRESH_DEB:-0}" = 1 ]; then
 	run make-deb 'cd /root/zynqtag && make deb'
 	run deb-install 'cd /root/zynqtag && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends ./build/deb/*.deb'
-	run deb-detect 'set -e; cd /root/zynqtag
+	# (set -x: the log names the command that failed; ldd names the library by
+	# the loader cache's path, /lib/... on a merged-/usr Debian)
+	run deb-detect 'set -ex; cd /root/zynqtag
 		[ "$(command -v zynqtag-detect)" = /usr/bin/zynqtag-detect ]
-		ldd /usr/bin/zynqtag-detect | grep "libzynqtag.so.0 => /usr/lib/"
+		ldd /usr/bin/zynqtag-detect | grep -E "libzynqtag.so.0 => (/usr)?/lib/"
 		zynqtag-detect --version
 		build/bin/zynqtag-render -o /tmp/deb-scene.png --size 640x480 --fov 60 \
 			--tag tag36h11,0,0.10,-0.06,0.00,0.50,20,-15,10 \
