@@ -5,6 +5,9 @@
 # those labelled `tsan` in the TSan build (make sanitize-tsan; mk/sanitize.mk):
 # each folder labels its tests and adds their programs to zt_asan_tests /
 # zt_tsan_tests, the targets those builds make (and nothing else).
+# Test programs land in build/tests/bin: build/bin holds what users run.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/bin)
+
 add_custom_target(zt_asan_tests)
 add_custom_target(zt_tsan_tests)
 

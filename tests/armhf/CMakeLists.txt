@@ -11,7 +11,7 @@ endif()
 set(ZT_ARMHF_BUILD_DIR ${PROJECT_SOURCE_DIR}/build-armhf CACHE PATH "the `make armhf` build directory")
 find_program(ZT_QEMU_ARM qemu-arm)
 add_test(NAME armhf.detect_same_as_host COMMAND ${CMAKE_COMMAND}
-  -DHOST=$<TARGET_FILE:zt-detect-scenes> -DARM=${ZT_ARMHF_BUILD_DIR}/bin/zt-detect-scenes
+  -DHOST=$<TARGET_FILE:zt-detect-scenes> -DARM=${ZT_ARMHF_BUILD_DIR}/tests/bin/zt-detect-scenes
   -DARMLIB=${ZT_ARMHF_BUILD_DIR}/lib -DSYSROOTLIB=${zt_armhf_sysroot_lib} -DQEMU=${ZT_QEMU_ARM} -DRENDER=$<TARGET_FILE:zynqtag-render>
   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/scenes -P ${CMAKE_CURRENT_SOURCE_DIR}/compare.cmake)
 set_tests_properties(armhf.detect_same_as_host PROPERTIES LABELS "detect;armhf" TIMEOUT 600)

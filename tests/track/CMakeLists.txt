@@ -18,7 +18,7 @@ set(ZT_NODE_MODULES ${CMAKE_BINARY_DIR}/npm/node_modules CACHE PATH "node-mavlin
 foreach(mode udp serial video)
   add_test(NAME track.mavlink_${mode}
     COMMAND ${ZT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mavlink.cjs --mode ${mode}
-            --bin ${CMAKE_BINARY_DIR}/bin --work ${CMAKE_CURRENT_BINARY_DIR}/${mode}
+            --bin ${CMAKE_BINARY_DIR}/bin --make-video $<TARGET_FILE:zt-track-make-video> --work ${CMAKE_CURRENT_BINARY_DIR}/${mode}
             --node-modules ${ZT_NODE_MODULES})
   set_tests_properties(track.mavlink_${mode} PROPERTIES LABELS track TIMEOUT 300
     PASS_REGULAR_EXPRESSION "[1-9][0-9]* passed, 0 failed")

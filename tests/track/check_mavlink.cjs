@@ -5,6 +5,7 @@
 //
 //   node check_mavlink.cjs --mode udp|serial|video --bin BUILD/bin --work DIR
 //        --node-modules BUILD/npm/node_modules
+//        [--make-video PATH]   (mode video: the zt-track-make-video test program)
 //
 // Renders a flight over a tag with zynqtag-render (exact ground truth per
 // frame, a lens with distortion, noise; one frame without the tag), runs
@@ -41,7 +42,7 @@ const bin = args.bin;
 const work = args.work;
 const nm = args['node-modules'];
 if (!nm || (mode === 'vm' ? !(args.capture && args.json && args.truth) : !(bin && work))) {
-  console.error('usage: check_mavlink.cjs --mode udp|serial|video --bin DIR --work DIR --node-modules DIR\n' +
+  console.error('usage: check_mavlink.cjs --mode udp|serial|video --bin DIR --work DIR --node-modules DIR [--make-video PATH]\n' +
     '       check_mavlink.cjs --mode vm --capture UDP.bin --json TRACK.jsonl --truth DIR --node-modules DIR');
   process.exit(2);
 }
@@ -162,7 +163,7 @@ function fromCapture(file) {
   let source = mode === 'vm' ? null : path.join(work, 'frame-%03d.pgm');
   if (mode === 'video') {
     source = path.join(work, 'flight.avi');
-    const r = spawnSync(path.join(bin, 'zt-track-make-video'), [source, '10', path.join(work, 'frame-%03d.pgm')], { encoding: 'utf8' });
+    const r = spawnSync(args['make-video'] || path.join(bin, 'zt-track-make-video'), [source, '10', path.join(work, 'frame-%03d.pgm')], { encoding: 'utf8' });
     if (r.status !== 0) { console.error(`zt-track-make-video failed: ${r.stderr}`); process.exit(1); }
   }
   const got = mode === 'vm' ? fromCapture(args.capture) : mode === 'serial' ? await viaSerial(source) : await viaUdp(source);

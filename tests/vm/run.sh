@@ -91,6 +91,7 @@ PY
 
 # The shared libraries the hook binaries need beyond the guest's own, from
 # the host's armhf multiarch folders (packages installed by scripts/setup.sh).
+# A library found nowhere is check-closure.py's to report, and to fail on.
 copy_needed() { # initramfs
 	local ir=$1 f lib found d changed=1
 	local have=("$ir/lib/arm-linux-gnueabihf" "$ir/usr/lib/arm-linux-gnueabihf" "$ir/opt/zt/lib")
@@ -110,7 +111,6 @@ copy_needed() { # initramfs
 						break
 					fi
 				done
-				[ -n "$found" ] || echo "vm-test: warning: $lib (needed by ${f##*/}) not found for the guest" >&2
 			done
 		done
 	done
@@ -177,8 +177,10 @@ build_initramfs() { # series -> $d/initrd.gz
 	# only the library (those that read pictures through OpenCV stay out: the
 	# guest has no OpenCV, and its closure would not fit the initramfs)
 	local arm=$top/build-armhf
+	# the programs and the test programs (tests/bin), as one folder in the guest
 	if [ -d "$arm/bin" ]; then
-		for f in "$arm"/bin/*; do
+		for f in "$arm"/bin/* "$arm"/tests/bin/*; do
+			[ -f "$f" ] || continue
 			readelf -d "$f" 2>/dev/null | grep -q 'Shared library: \[libopencv_' || cp -a "$f" "$ir/opt/zt/bin/"
 		done
 		find "$arm" -name 'lib*.so*' \( -type f -o -type l \) -exec cp -a {} "$ir/opt/zt/lib/" \;
