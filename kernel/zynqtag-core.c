@@ -341,6 +341,7 @@ static void zt_job_finish(struct zt_dev *zt, struct zt_ctx *ctx,
 {
 	struct v4l2_m2m_ctx *m2m_ctx = ctx->fh.m2m_ctx;
 	struct vb2_v4l2_buffer *src, *dst;
+	unsigned long flags;
 
 	src = v4l2_m2m_src_buf_remove(m2m_ctx);
 	dst = v4l2_m2m_dst_buf_remove(m2m_ctx);
@@ -355,6 +356,12 @@ static void zt_job_finish(struct zt_dev *zt, struct zt_ctx *ctx,
 	if (dst)
 		v4l2_m2m_buf_done(dst, state);
 	v4l2_m2m_job_finish(zt->m2m_dev, m2m_ctx);
+
+	/* now release may free the m2m context (see zt_ctx.finishing) */
+	spin_lock_irqsave(&zt->irqlock, flags);
+	ctx->finishing--;
+	spin_unlock_irqrestore(&zt->irqlock, flags);
+	wake_up_all(&zt->finish_wq);
 }
 
 /*
@@ -436,6 +443,8 @@ static irqreturn_t zt_irq(int irq, void *data)
 	zt_hw_irq_ack(zt, status);
 	ctx = zt->curr_ctx;
 	zt->curr_ctx = NULL;
+	if (ctx)
+		ctx->finishing++;
 	spin_unlock(&zt->irqlock);
 	if (!ctx) {
 		/* a done after the watchdog took the job */
@@ -500,6 +509,8 @@ static void zt_watchdog(struct work_struct *work)
 		ctx = NULL;
 	} else {
 		zt->curr_ctx = NULL;
+		if (ctx)
+			ctx->finishing++;
 	}
 	spin_unlock_irq(&zt->irqlock);
 	if (!ctx)
@@ -747,10 +758,21 @@ err_hdl:
 	return ret;
 }
 
+static bool zt_ctx_finished(struct zt_dev *zt, struct zt_ctx *ctx)
+{
+	bool done;
+
+	spin_lock_irq(&zt->irqlock);
+	done = !ctx->finishing;
+	spin_unlock_irq(&zt->irqlock);
+	return done;
+}
+
 static int zt_release(struct file *file)
 {
 	struct zt_dev *zt = video_drvdata(file);
 	struct zt_ctx *ctx = zt_fh_to_ctx(file->private_data);
+	struct v4l2_m2m_ctx *m2m_ctx = ctx->fh.m2m_ctx;
 
 	spin_lock_irq(&zt->ctx_lock);
 	list_del(&ctx->list);
@@ -758,11 +780,17 @@ static int zt_release(struct file *file)
 	v4l2_fh_del(&ctx->fh);
 	v4l2_fh_exit(&ctx->fh);
 	/*
-	 * Waits for this context's job in flight (at worst a watchdog
-	 * period), then stops its queues: under this context's lock only.
+	 * Under this context's lock only. Stopping both queues waits for
+	 * the job in flight (at worst a watchdog period) and lets no new one
+	 * be scheduled; the finish of that job still reads the m2m context
+	 * after it wakes the wait, so the context is freed only once that
+	 * finish has returned.
 	 */
 	mutex_lock(&ctx->vb_mutex);
-	v4l2_m2m_ctx_release(ctx->fh.m2m_ctx);
+	v4l2_m2m_streamoff(file, m2m_ctx, v4l2_m2m_get_src_vq(m2m_ctx)->type);
+	v4l2_m2m_streamoff(file, m2m_ctx, v4l2_m2m_get_dst_vq(m2m_ctx)->type);
+	wait_event(zt->finish_wq, zt_ctx_finished(zt, ctx));
+	v4l2_m2m_ctx_release(m2m_ctx);
 	mutex_unlock(&ctx->vb_mutex);
 	v4l2_ctrl_handler_free(&ctx->hdl);
 	mutex_destroy(&ctx->vb_mutex);
@@ -1044,6 +1072,7 @@ static int zt_probe(struct platform_device *pdev)
 	zt->variant = device_get_match_data(dev);
 	mutex_init(&zt->pm_lock);
 	spin_lock_init(&zt->irqlock);
+	init_waitqueue_head(&zt->finish_wq);
 	spin_lock_init(&zt->ctx_lock);
 	INIT_LIST_HEAD(&zt->ctxs);
 	INIT_DELAYED_WORK(&zt->watchdog, zt_watchdog);

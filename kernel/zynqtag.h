@@ -123,12 +123,15 @@ struct zt_dev {
 	/*
 	 * irqlock protects curr_ctx and deadline: the job in flight, shared
 	 * by device_run, the interrupt handler and the watchdog. Whoever
-	 * takes curr_ctx (sets it to NULL) completes that job.
+	 * takes curr_ctx (sets it to NULL) completes that job. It also
+	 * protects each context's finishing count; finish_wq is woken when
+	 * one drops.
 	 */
 	spinlock_t irqlock;
 	struct zt_ctx *curr_ctx;
 	unsigned long deadline;		/* jiffies at which the job times out */
 	struct delayed_work watchdog;
+	wait_queue_head_t finish_wq;
 
 	/*
 	 * pm_lock protects pm_users, the runtime-PM references of streaming
@@ -167,6 +170,12 @@ struct zt_ctx {
 	u32 sigma_centi;		/* V4L2_CID_ZYNQTAG_BLUR_SIGMA */
 	struct zt_q_data out;		/* OUTPUT: GREY frames in */
 	struct zt_q_data cap;		/* CAPTURE: planes out */
+	/*
+	 * Jobs taken from curr_ctx whose v4l2_m2m_job_finish() has not
+	 * returned yet: it reads the m2m context after waking release's
+	 * wait, so release frees nothing until this is 0. Under zt->irqlock.
+	 */
+	unsigned int finishing;
 };
 
 /* One buffer: the m2m list entry and the bus address of each plane. */
