@@ -2,7 +2,7 @@
 # serializer from npm, installed into the build tree by `make track-npm`,
 # part of make test's set-up) over UDP from an image sequence, from a video
 # file, and over a serial pseudo-terminal (socat); unit tests of the encoder
-# and the frame conversions; the configuration file's errors.
+# and the frame conversions; the configuration file's errors; --bundle FILE:NAME.
 # the VM bench's UDP receiver (armhf, in the guest; tests/vm/guest.d/track.sh)
 add_executable(zt-udp-recv udp_recv.c)
 target_compile_options(zt-udp-recv PRIVATE -std=c99 -Wall -Wextra -Werror)
@@ -27,6 +27,11 @@ endforeach()
 add_test(NAME track.config COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_config.sh
   ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/config)
 set_tests_properties(track.config PROPERTIES LABELS track TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "[1-9][0-9]* passed, 0 failed")
+
+add_test(NAME track.bundle COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_bundle.sh
+  ${CMAKE_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/bundle)
+set_tests_properties(track.bundle PROPERTIES LABELS track TIMEOUT 300
   PASS_REGULAR_EXPRESSION "[1-9][0-9]* passed, 0 failed")
 
 # the armhf build (make armhf) under qemu-arm sends what the host build sends

@@ -1,13 +1,11 @@
 #include "pose_cli.hpp"
 
-#include <sys/stat.h>
+#include "bundle_arg.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <opencv2/imgproc.hpp>
-#include <sstream>
 
 #include <zynqtag/error.hpp>
 
@@ -129,25 +127,11 @@ void PoseCli::finish(const std::string& family) {
         have_camera_ = true;
     }
     if (!bundle_path_.empty()) {
-        // FILE or FILE:NAME (a bundle of an apriltag_ros tags.yaml)
-        std::string file = bundle_path_, name;
-        const std::size_t colon = bundle_path_.rfind(':');
-        struct stat st;
-        if (colon != std::string::npos && ::stat(bundle_path_.c_str(), &st) != 0) {
-            file = bundle_path_.substr(0, colon);
-            name = bundle_path_.substr(colon + 1);
-        }
-        std::ifstream f(file);
-        if (!f)
-            throw IoError(file + ": cannot open bundle layout");
-        std::ostringstream ss;
-        ss << f.rdbuf();
-        const std::string text = ss.str();
-        bundle_ = parse_bundle(text, file, name, family_);
+        zt::tools::BundleArg b = zt::tools::read_bundle_arg(bundle_path_, family_);
+        bundle_ = std::move(b.bundle);
         have_bundle_ = true;
-        if (is_apriltag_ros_tags(text))  // its standalone tags' sizes, unless given
-            for (const auto& [id, size] : parse_apriltag_ros_tags(text, file, family_).standalone)
-                id_size_.emplace(id, size);
+        for (const auto& [id, size] : b.standalone)  // a tags.yaml's standalone sizes, unless given
+            id_size_.emplace(id, size);
     }
     const bool sizes = default_size_ > 0 || !id_size_.empty() || !family_id_size_.empty();
     if ((sizes || have_bundle_) && !have_camera_)

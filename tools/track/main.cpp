@@ -28,6 +28,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "bundle_arg.hpp"
 #include "cli.hpp"
 #include "output.hpp"
 
@@ -321,8 +322,12 @@ void Tracker::setup() {
         cam_ = read_opencv_calibration(o_.calib);
     if (!o_.bundle.empty()) {
         // an apriltag_ros tags.yaml names no family: its tags are of the first --family
-        bundle_ = read_bundle(o_.bundle, "", o_.families.empty() ? "tag36h11" : o_.families[0]);
+        zt::tools::BundleArg b = zt::tools::read_bundle_arg(
+            o_.bundle, o_.families.empty() ? "tag36h11" : o_.families[0]);
+        bundle_ = std::move(b.bundle);
         have_bundle_ = true;
+        for (const auto& [id, size] : b.standalone)  // its standalone sizes, unless given
+            sizes_.by_id.emplace(id, size);
         for (const BundleTag& t : bundle_.tags) {
             const double r = std::sqrt(t.pose.t[0] * t.pose.t[0] + t.pose.t[1] * t.pose.t[1] +
                                        t.pose.t[2] * t.pose.t[2]);
@@ -905,8 +910,9 @@ void define(CLI::App& app, Options& o) {
         }));
     app.add_option("--bundle", o.bundle,
                    "tag bundle layout (FAMILY ID SIZE X Y Z [RX RY RZ]), or an apriltag_ros "
-                   "tags.yaml with one bundle (its tags are of the first --family)")
-        ->check(CLI::ExistingFile);
+                   "tags.yaml (FILE:NAME picks one of its bundles; its tags are of the first "
+                   "--family, its standalone tags' sizes apply unless --tag-size gives them)")
+        ->check(zt::tools::bundle_file());
     app.add_option("--family", o.families, "tag family, repeatable (default tag36h11)")
         ->check(check("FAMILY", [](const std::string& v) {
             const auto n = family_names();
