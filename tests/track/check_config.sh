@@ -101,24 +101,6 @@ printf 'P5\n640 480\n255\n' >short.pgm
 rc=$?
 if [ $rc = 1 ] && grep -q "short.pgm: truncated PGM data" short.err; then ok; else bad "truncated PGM: rc $rc: $(cat short.err)"; fi
 
-# faults: a serial port that is not there (retried, counted, reported), a
-# UDP peer nobody listens on, a JSON file that cannot be written
-"$bin/zynqtag-track" --config good.toml --mavlink serial:$work/no-such-tty:115200 \
-	--mavlink udp:127.0.0.1:9 --json faults.jsonl -q 2>faults.err
-rc=$?
-if [ $rc = 0 ] && grep -q "no-such-tty:115200: open: No such file or directory" faults.err &&
-	grep -q '"mavlink_lost": [1-9]' faults.jsonl && [ "$(lt faults.jsonl)" = 3 ]; then ok; else bad "serial port missing: rc $rc: $(cat faults.err)"; fi
-"$bin/zynqtag-track" --config good.toml --json /no-such-dir/x.jsonl -q 2>jsonfail.err
-rc=$?
-if [ $rc = 1 ] && grep -q "/no-such-dir/x.jsonl: No such file or directory" jsonfail.err; then ok; else bad "unwritable JSON: rc $rc: $(cat jsonfail.err)"; fi
-"$bin/zynqtag-track" --source $work/none-%d.pgm --camera $cam --tag-size 0.1 -q 2>nosrc.err
-rc=$?
-if [ $rc = 1 ] && grep -q "none-%d.pgm: no file of the sequence" nosrc.err; then ok; else bad "missing source: rc $rc: $(cat nosrc.err)"; fi
-printf 'P5\n640 480\n255\n' >short.pgm
-"$bin/zynqtag-track" --source short.pgm --camera $cam --tag-size 0.1 -q 2>short.err
-rc=$?
-if [ $rc = 1 ] && grep -q "short.pgm: truncated PGM data" short.err; then ok; else bad "truncated PGM: rc $rc: $(cat short.err)"; fi
-
 # the systemd unit, pointed at this build's program
 if command -v systemd-analyze >/dev/null; then
 	sed "s|^ExecStart=[^ ]*|ExecStart=$bin/zynqtag-track|" "$(dirname "$bin")/tools/track/zynqtag-track.service" >zynqtag-track.service
