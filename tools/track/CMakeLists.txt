@@ -22,3 +22,8 @@ configure_file(zynqtag-track.service.in ${CMAKE_CURRENT_BINARY_DIR}/zynqtag-trac
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/zynqtag-track.service
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/systemd/system)
 install(FILES track.toml.example DESTINATION ${CMAKE_INSTALL_DATADIR}/zynqtag)
+
+# zynqtag-bench track runs this program
+if(TARGET zynqtag-bench)
+  add_dependencies(zynqtag-bench zynqtag-track)
+endif()
