@@ -3,6 +3,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/mman.h>
 #include <time.h>
 
 #include <algorithm>
@@ -38,12 +39,51 @@ struct CaptureSource::Impl {
     std::string note;
     std::unique_ptr<JpegGrayDecoder> decoder;
 
+    // Plane 0 mapped through the node itself, for a driver that exports no
+    // dmabuf (VIDIOC_EXPBUF unsupported: v4l2loopback, drivers not on vb2);
+    // its frames are then always copied, never queued in place.
+    struct NodeMap {
+        void* addr = nullptr;
+        std::size_t len = 0;
+        NodeMap() = default;
+        NodeMap(NodeMap&& o) noexcept : addr(o.addr), len(o.len) { o.addr = nullptr; }
+        NodeMap& operator=(NodeMap&& o) noexcept {
+            std::swap(addr, o.addr);
+            std::swap(len, o.len);
+            return *this;
+        }
+        ~NodeMap() {
+            if (addr)
+                ::munmap(addr, len);
+        }
+    };
+    bool exported = true;    // every buffer a dmabuf (else all mapped through the node)
+    bool copy_luma = false;  // GREY / NV12 luma copied (no dmabuf to queue in place)
+
     struct Buf {
         UniqueFD fd;  // exported plane 0 (the luma)
         DmabufMap map;
-        Image<uint8_t> luma;  // YUYV: extracted luma; MJPEG / JPEG: decoded
+        NodeMap node_map;
+        Image<uint8_t> luma;  // YUYV: extracted luma; MJPEG / JPEG: decoded; or copied
+        const uint8_t* data() const {
+            return map.mapped() ? map.data() : static_cast<const uint8_t*>(node_map.addr);
+        }
+        std::size_t size() const { return map.mapped() ? map.size() : node_map.len; }
+        void begin() const {
+            if (map.mapped())
+                map.begin(DmabufMap::kRead);
+        }
+        void end() const {
+            if (map.mapped())
+                map.end(DmabufMap::kRead);
+        }
     };
     std::vector<Buf> bufs;
+    // Buffers handed to the caller and not requeued yet. A videobuf2 driver
+    // never dequeues one of them again; v4l2loopback does (its capture side
+    // serves the newest written slot whoever holds it), and decoding into a
+    // held buffer's copy would change a frame the caller is still reading.
+    std::vector<char> held;
 
     // What VIDIOC_DQBUF said of one buffer.
     struct Dq {
@@ -108,18 +148,18 @@ struct CaptureSource::Impl {
         f.monotonic = (d.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
         f.in_place = in_place;
         f.dmabuf = DmabufFrame{buf.fd.get(), 0, luma_stride, cfg.width, cfg.height};
-        buf.map.begin(DmabufMap::kRead);
+        buf.begin();
         if (in_place) {
             f.luma = GrayView{buf.map.data(), cfg.width, cfg.height, luma_stride};
         } else if (jpeg) {
             // bytesused counts from the plane's start, data_offset included.
-            const std::size_t end = std::min<std::size_t>(d.bytesused, buf.map.size());
+            const std::size_t end = std::min<std::size_t>(d.bytesused, buf.size());
             const std::size_t off = std::min<std::size_t>(d.data_offset, end);
             // uvcvideo hands out frames it knows are damaged with the error
             // flag (its nodrop mode): not worth a decode
             const bool flagged = d.flags & V4L2_BUF_FLAG_ERROR;
-            if (flagged || !decoder->decode(buf.map.data() + off, end - off, buf.luma.view())) {
-                buf.map.end(DmabufMap::kRead);
+            if (flagged || !decoder->decode(buf.data() + off, end - off, buf.luma.view())) {
+                buf.end();
                 ++corrupt;
                 std::snprintf(corrupt_reason, sizeof corrupt_reason, "%s",
                               flagged ? "the camera marked the frame bad (V4L2_BUF_FLAG_ERROR)"
@@ -128,11 +168,18 @@ struct CaptureSource::Impl {
             }
             ++conversions;
             f.luma = buf.luma.view();
+        } else if (copy_luma) {
+            auto dst = buf.luma.view();
+            for (int y = 0; y < cfg.height; ++y)
+                std::memcpy(dst.row(y), buf.data() + static_cast<std::ptrdiff_t>(y) * luma_stride,
+                            static_cast<std::size_t>(cfg.width));
+            ++conversions;
+            f.luma = buf.luma.view();
         } else {
             // YUYV: Y0 U Y1 V, luma every other byte.
             auto dst = buf.luma.view();
             for (int y = 0; y < cfg.height; ++y) {
-                const uint8_t* s = buf.map.data() + static_cast<std::ptrdiff_t>(y) * luma_stride;
+                const uint8_t* s = buf.data() + static_cast<std::ptrdiff_t>(y) * luma_stride;
                 uint8_t* o = dst.row(y);
                 for (int x = 0; x < cfg.width; ++x)
                     o[x] = s[2 * x];
@@ -154,14 +201,24 @@ struct CaptureSource::Impl {
                 return std::nullopt;
             Dq later;
             while (newest && dq(0, later)) {
-                qbuf(d.index);
+                if (!held[d.index])
+                    qbuf(d.index);
                 if (skipped)
                     ++*skipped;
                 d = later;
             }
+            if (held[d.index]) {  // the caller's still: skipped, counted, not decoded
+                if (skipped)
+                    ++*skipped;
+                if (now_ms() >= deadline)
+                    return std::nullopt;
+                continue;
+            }
             CaptureFrame f;
-            if (fill(d, f))
+            if (fill(d, f)) {
+                held[d.index] = 1;
                 return f;
+            }
             // undecodable: back to the camera, and wait for the next one
             qbuf(d.index);
             if (now_ms() >= deadline)
@@ -319,12 +376,41 @@ CaptureSource::CaptureSource(const CaptureConfig& config) : impl_(std::make_uniq
         e.index = i;
         e.plane = 0;
         e.flags = O_RDWR | O_CLOEXEC;
-        m.node.xioctl(VIDIOC_EXPBUF, &e, "VIDIOC_EXPBUF");
-        b.fd = UniqueFD(e.fd);
-        b.map = DmabufMap(b.fd.get(), 0, DmabufMap::kRead);
-        if (!m.in_place)
-            b.luma.resize(config.width, config.height);
+        const int r = m.exported ? m.node.ioctl(VIDIOC_EXPBUF, &e) : -ENOTTY;
+        if (r == 0) {
+            b.fd = UniqueFD(e.fd);
+            b.map = DmabufMap(b.fd.get(), 0, DmabufMap::kRead);
+            continue;
+        }
+        if ((r != -ENOTTY && r != -EINVAL) || (i > 0 && m.exported))
+            m.node.fail("VIDIOC_EXPBUF", -r);
+        m.exported = false;
+        v4l2_plane pl[VIDEO_MAX_PLANES] = {};
+        v4l2_buffer qb{};
+        qb.type = m.type;
+        qb.memory = V4L2_MEMORY_MMAP;
+        qb.index = i;
+        if (m.mplane) {
+            qb.m.planes = pl;
+            qb.length = static_cast<uint32_t>(m.num_planes);
+        }
+        m.node.xioctl(VIDIOC_QUERYBUF, &qb, "VIDIOC_QUERYBUF");
+        const std::size_t len = m.mplane ? pl[0].length : qb.length;
+        const off_t off = static_cast<off_t>(m.mplane ? pl[0].m.mem_offset : qb.m.offset);
+        void* a = ::mmap(nullptr, len, PROT_READ, MAP_SHARED, m.node.fd(), off);
+        if (a == MAP_FAILED)
+            m.node.fail("mmap of buffer " + std::to_string(i), errno);
+        b.node_map.addr = a;
+        b.node_map.len = len;
     }
+    if (!m.exported && m.in_place) {
+        m.in_place = false;
+        m.copy_luma = true;
+    }
+    if (!m.in_place)
+        for (Impl::Buf& b : m.bufs)
+            b.luma.resize(config.width, config.height);
+    m.held.assign(m.bufs.size(), 0);
     if (m.jpeg)  // the decoded copy is what the accelerator reads
         m.luma_stride = m.bufs[0].luma.view().stride;
     m.description = "camera " + path + " (" + m.node.driver() + ", " + detail::fourcc_str(pf) +
@@ -334,7 +420,7 @@ CaptureSource::CaptureSource(const CaptureConfig& config) : impl_(std::make_uniq
                     (m.in_place ? ", zero-copy luma"
                      : m.jpeg   ? ", decoded to gray (libjpeg-turbo)"
                                 : ", luma copied") +
-                    ")";
+                    (m.exported ? "" : ", mapped: the driver exports no dmabuf") + ")";
 }
 
 CaptureSource::~CaptureSource() {
@@ -363,6 +449,7 @@ void CaptureSource::start() {
     uint32_t t = m.type;
     m.node.xioctl(VIDIOC_STREAMON, &t, "VIDIOC_STREAMON");
     m.streaming = true;
+    std::fill(m.held.begin(), m.held.end(), 0);
 }
 
 void CaptureSource::stop() {
@@ -387,7 +474,8 @@ void CaptureSource::requeue(const CaptureFrame& frame) {
     if (frame.index < 0 || static_cast<std::size_t>(frame.index) >= m.bufs.size())
         throw InvalidArgument(m.description + ": requeue of buffer " + std::to_string(frame.index) +
                               " that is not this camera's");
-    m.bufs[static_cast<std::size_t>(frame.index)].map.end(DmabufMap::kRead);
+    m.bufs[static_cast<std::size_t>(frame.index)].end();
+    m.held[static_cast<std::size_t>(frame.index)] = 0;
     m.qbuf(static_cast<uint32_t>(frame.index));
 }
 
