@@ -15,7 +15,7 @@ KERNEL_SRCS   := $(wildcard kernel/*.c kernel/*.h) kernel/Kbuild kernel/uapi/lin
 KERNEL_CROSS  ?= arm-linux-gnueabihf-
 KERNEL_JOBS   ?= 2
 
-.PHONY: kernel kernel-fetch kernel-check kernel-build-one
+.PHONY: kernel kernel-fetch kernel-check kernel-build-one kernel-loopback-one
 
 kernel-fetch:
 	tests/vm/fetch.sh $(KERNELS)
@@ -34,7 +34,22 @@ kernel-build-one:
 	  $(MAKE) --no-print-directory -C $$kdir M=$$out ARCH=arm CROSS_COMPILE=$(KERNEL_CROSS) \
 	    W=1 -j$(KERNEL_JOBS) $(KBUILD_EXTRA) modules >$$out/build.log 2>&1 || { cat $$out/build.log; exit 1; }; \
 	  cat $$out/build.log; \
-	  if grep -E 'warning:|error:' $$out/build.log; then echo "kernel: $$ZT_KVER: warnings" >&2; exit 1; fi
+	  if grep -E 'warning:|error:' $$out/build.log; then echo "kernel: $$ZT_KVER: warnings" >&2; exit 1; fi; \
+	  $(MAKE) --no-print-directory kernel-loopback-one KSERIES=$(KSERIES) KDIR=$$kdir
+
+# v4l2loopback (the VM bench's MJPEG camera, tests/vm/guest.d/mjpeg.sh) from the
+# pinned DKMS source that tests/vm/fetch.sh unpacked, built as DKMS would, into
+# build/kernel/<series>/v4l2loopback/ (not ours: its warnings are not checked,
+# and kernel-check leaves it out)
+LOOPBACK_SRC = $(wildcard $(CURDIR)/build/vm/loopback/root/usr/src/v4l2loopback-*)
+kernel-loopback-one:
+	@set -e; src="$(LOOPBACK_SRC)"; \
+	  test -n "$$src" || { echo "kernel: no v4l2loopback source in build/vm/loopback (tests/vm/fetch.sh)" >&2; exit 1; }; \
+	  out=$(CURDIR)/build/kernel/$(KSERIES)/v4l2loopback; mkdir -p $$out; \
+	  for f in $$src/Kbuild $$src/*.c $$src/*.h; do ln -sfn $$f $$out/$${f##*/}; done; \
+	  echo "kernel: building v4l2loopback.ko ($${src##*/}) for $(KSERIES)"; \
+	  $(MAKE) --no-print-directory -C $(KDIR) M=$$out ARCH=arm CROSS_COMPILE=$(KERNEL_CROSS) \
+	    -j$(KERNEL_JOBS) modules >$$out/build.log 2>&1 || { cat $$out/build.log; exit 1; }
 
 # checkpatch.pl from Debian's linux-source tarball (extracted once into build/),
 # then sparse on a full rebuild against each kernel. The tarball is looked up

@@ -6,6 +6,10 @@
 # the VM bench's UDP receiver (armhf, in the guest; tests/vm/guest.d/track.sh)
 add_executable(zt-udp-recv udp_recv.c)
 target_compile_options(zt-udp-recv PRIVATE -std=c99 -Wall -Wextra -Werror)
+# the VM bench's MJPEG camera: JPEG frames written into v4l2loopback's output
+# (armhf, in the guest; tests/vm/guest.d/mjpeg.sh)
+add_executable(zt-mjpeg-out mjpeg_out.c)
+target_compile_options(zt-mjpeg-out PRIVATE -std=c99 -Wall -Wextra -Werror)
 if(ZT_CROSS_ARMHF)
   return()
 endif()

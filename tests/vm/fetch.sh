@@ -5,6 +5,8 @@
 #   build/vm/<series>/env.sh      the resolve.sh assignments
 #   build/vm/gst/root/            GStreamer's pinned packages (armhf), for the guest
 #   build/vm/userland/root/       the guest userland: every "guest" pin (armhf)
+#   build/vm/loopback/root/       v4l2loopback's DKMS source (the "loopback" pin),
+#                                 built per kernel by make kernel
 #   build/armhf-sysroot/          make armhf's sysroot: every "sysroot" pin (armhf),
 #                                 OpenCV for the cross build and the qemu-arm runs
 #                                 (ZT_ARMHF_SYSROOT names another folder)
@@ -139,6 +141,18 @@ if [ ${#gargs[@]} -gt 0 ]; then
 		rm -rf "$out/gst"
 		unpack "$out/gst/root" "${gargs[@]}"
 		echo "$gstamp" >"$out/gst/stamp"
+	fi
+fi
+
+# --- v4l2loopback's source (the guest's MJPEG camera; make kernel builds it) ---
+mapfile -t largs < <(pins_of loopback)
+if [ ${#largs[@]} -gt 0 ]; then
+	download "${largs[@]}"
+	lstamp=$(printf '%s\n' "${largs[@]}" | while read -r p; do basename "$(debfile "$p")"; done | sha1sum | cut -c1-12)
+	if [ "$(cat "$out/loopback/stamp" 2>/dev/null)" != "$lstamp" ]; then
+		rm -rf "$out/loopback"
+		unpack "$out/loopback/root" "${largs[@]}"
+		echo "$lstamp" >"$out/loopback/stamp"
 	fi
 fi
 

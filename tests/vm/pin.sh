@@ -7,7 +7,7 @@
 # version has left the mirror), review the diff, run make vm-test, commit.
 #
 #   tests/vm/pin.sh            every group: the kernel series, the guest
-#                              userland, GStreamer, the armhf sysroot
+#                              userland, GStreamer, v4l2loopback, the armhf sysroot
 #   tests/vm/pin.sh sysroot    the armhf sysroot alone (the other lines kept)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -34,6 +34,13 @@ GST_SUITE=trixie
 GST_PKGS=(gstreamer1.0-tools libgstreamer1.0-0 gstreamer1.0-plugins-base
 	libgstreamer-plugins-base1.0-0 gstreamer1.0-plugins-good libglib2.0-0t64
 	liborc-0.4-0t64 libgudev-1.0-0 libatomic1 libpcre2-8-0 libffi8 libcap2)
+
+# The VM's MJPEG camera (guest.d/mjpeg.sh): v4l2loopback, built by `make
+# kernel` from Debian's DKMS source package (architecture all) against each
+# kernel of the bench. Debian 13's: Debian 12's 0.12.7 builds for 6.1 only
+# (it calls strlcpy, gone from 6.8 on); 0.15.0 builds for 6.1 and 6.12.
+LOOPBACK_SUITE=trixie
+LOOPBACK_PKGS=(v4l2loopback-dkms)
 
 # The armhf sysroot of `make armhf` (docs/board.md, section 6): OpenCV's modules
 # that zynqtag-detect, -planes and -bench link (their -dev packages for the
@@ -104,6 +111,13 @@ gst() {
 	local p
 	for p in "${GST_PKGS[@]}"; do
 		printf '%-12s %-8s %-9s %-44s %s\n' gst lib "$GST_SUITE" "$p:armhf" "$(policy_ver "$GST_SUITE" "$p:armhf")"
+	done
+}
+
+loopback() {
+	local p
+	for p in "${LOOPBACK_PKGS[@]}"; do
+		printf '%-12s %-8s %-9s %-44s %s\n' loopback src "$LOOPBACK_SUITE" "$p:all" "$(policy_ver "$LOOPBACK_SUITE" "$p:all")"
 	done
 }
 
@@ -198,6 +212,7 @@ what="every group"
 		for s in "${SERIES[@]}"; do kernel_series "$s"; done
 		guest
 		gst
+		loopback
 	else
 		grep -v '^#' "$out" | awk '$1 != "sysroot"'
 	fi

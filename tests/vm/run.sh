@@ -12,7 +12,7 @@
 #   tests/vm/run.sh debug           (make vm-test KERNELS=debug: the debug
 #                                    kernel of debug-kernel.sh, KASAN, lockdep,
 #                                    DMA-API debug; slower, not in make test)
-# Needs: make kernel (zynqtag.ko per kernel), build/bin/zynqtag-planes,
+# Needs: make kernel (zynqtag.ko and v4l2loopback.ko per kernel), build/bin/zynqtag-planes,
 # optionally build-armhf/ (binaries for the hooks).
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -161,6 +161,8 @@ build_initramfs() { # series -> $d/initrd.gz
 	cp "$mods/modules.order" "$mods/modules.builtin" "$mods/modules.builtin.modinfo" "$ir/lib/modules/$ZT_KVER/" 2>/dev/null
 	depmod -b "$ir" "$ZT_KVER"
 	cp "$top/build/kernel/$k/zynqtag.ko" "$ir/lib/modules/zt/"
+	# the MJPEG hook's camera (make kernel builds it beside zynqtag.ko)
+	cp "$top/build/kernel/$k/v4l2loopback/v4l2loopback.ko" "$ir/lib/modules/zt/" || return 1
 	cp "$stress" "$ir/zt/bin/"
 	cp "$frame" "$ir/zt/data/frame.raw"
 	cp "$here/guest/init" "$ir/init"
@@ -217,6 +219,7 @@ run_kernel() { # series
 	t0=$(date +%s)
 	ko=$top/build/kernel/$k/zynqtag.ko
 	[ -f "$ko" ] || die "$ko missing (make kernel)"
+	[ -f "${ko%/*}/v4l2loopback/v4l2loopback.ko" ] || die "${ko%/*}/v4l2loopback/v4l2loopback.ko missing (make kernel)"
 	echo "vm-test $k: building the initramfs"
 	build_initramfs "$k" || die "initramfs for $k failed"
 
