@@ -50,11 +50,23 @@ namespace {
 
 constexpr double kStep = 0.25;  // profile sample spacing across the side, px
 constexpr int kMaxProfile = 33;
+// Edge points per side: one every half pixel along the side, at most
+// kMaxPtsLast in the last pass and kMaxPtsEarly in the passes before it,
+// spread evenly beyond that. Each point costs a profile across the side; a
+// line fitted through 128 points of a long side is as good as through its
+// hundreds (the renders of DetectRates and zynqtag-bench pose: corner errors
+// within 0.001 px of 400 points' in the mean, pose errors within 2 %), and the
+// earlier passes only bring the side into the last pass's window (32 points
+// there moved the last pass's result: p95 translation error up 5 %).
+constexpr double kPointSpacing = 0.5;
+constexpr int kMaxPtsEarly = 64;
+constexpr int kMaxPtsLast = 128;
 
 // Fits a line to the edge across the side a -> b. outward = unit normal
 // pointing out of the quad; sign = +1 if the image gets lighter outward.
+// max_pts: at most this many points along the side (<= kMaxPtsLast).
 bool refine_side(const GrayView& im, const Vec2& a, const Vec2& b, double sign, double range,
-                 Vec2& l0, Vec2& l1) {
+                 int max_pts, Vec2& l0, Vec2& l1) {
     const double L = dist(a, b);
     if (!(L > 2))
         return false;
@@ -64,11 +76,10 @@ bool refine_side(const GrayView& im, const Vec2& a, const Vec2& b, double sign, 
     // the profile
     const double margin = std::min(0.25 * L, std::max(1.5, 0.06 * L));
     const double span = L - 2 * margin;
-    const int npts = std::clamp(static_cast<int>(span / 0.5) + 1, 2, 400);  // <= kMaxPts
+    const int npts = std::clamp(static_cast<int>(span / kPointSpacing) + 1, 2, max_pts);
     const int nprof = std::min(kMaxProfile, static_cast<int>(2 * range / kStep) + 1);
     double prof[kMaxProfile];
-    constexpr int kMaxPts = 400;
-    double pxs[kMaxPts], pys[kMaxPts], pws[kMaxPts];
+    double pxs[kMaxPtsLast], pys[kMaxPtsLast], pws[kMaxPtsLast];
     // the profile's offsets across the side, the same for every point
     double ox[kMaxProfile], oy[kMaxProfile];
     for (int k = 0; k < nprof; k++) {
@@ -177,10 +188,11 @@ double quad_min_side(const Vec2 c[4]) {
 bool refine_quad_pass(const GrayView& im, Vec2 c[4], bool light_inside, int pass, double minside) {
     const double sign = light_inside ? -1.0 : 1.0;
     const double range = pass == 0 ? 2.0 : 1.25;
+    const int max_pts = pass + 1 < kRefinePasses ? kMaxPtsEarly : kMaxPtsLast;
     Vec2 l0[4], l1[4];
     bool ok[4];
     for (int k = 0; k < 4; k++)
-        ok[k] = refine_side(im, c[k], c[(k + 1) & 3], sign, range, l0[k], l1[k]);
+        ok[k] = refine_side(im, c[k], c[(k + 1) & 3], sign, range, max_pts, l0[k], l1[k]);
     Vec2 nc[4];
     for (int k = 0; k < 4; k++) {
         const int prev = (k + 3) & 3;
