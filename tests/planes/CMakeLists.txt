@@ -42,10 +42,10 @@ add_test(NAME planes.optimized_lanes_16bit
 
 # The armhf (NEON) build gives the same planes as the host: `make test` cross-builds
 # into build-armhf/ before ctest runs; the binary runs under qemu-arm user mode.
-set(ZT_ARMHF_BIN ${PROJECT_SOURCE_DIR}/build-armhf/bin CACHE PATH "armhf build's bin directory")
+set(ZT_ARMHF_TESTS_BIN ${PROJECT_SOURCE_DIR}/build-armhf/tests/bin CACHE PATH "the armhf build's test programs (make armhf)")
 add_test(NAME planes.armhf_matches_host
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/armhf_matches_host.sh $<TARGET_FILE:zt_planes_selfcheck>
-          ${ZT_ARMHF_BIN}/zt_planes_selfcheck ${zt_armhf_sysroot_lib})
+          ${ZT_ARMHF_TESTS_BIN}/zt_planes_selfcheck ${zt_armhf_sysroot_lib})
 
 # ... and for the Cortex-A9's NEON with the armhf cross compiler.
 find_program(ZT_ARM_CXX arm-linux-gnueabihf-g++ REQUIRED)
